@@ -30,8 +30,10 @@ libaesim = shared_library('aesim', link_whole : aesim_core,
 aesim_dep = declare_dependency(link_with : aesim_core, include_directories : inc,
   dependencies : aesim_deps)
 
-aesim_cli_sources = files('main.c', 'cli.c', 'cli_run.c', 'cli_linear.c', 'cli_compare.c',
-  'cli_sweep.c', 'cli_progress.c', 'json.c')
+# The command-line program (src/cli/): argument parsing, terminal and JSON output, using only
+# the library's public API. Defined here so that it is built as build/src/aesim.
+aesim_cli_sources = files('cli/main.c', 'cli/cli.c', 'cli/cli_run.c', 'cli/cli_linear.c',
+  'cli/cli_compare.c', 'cli/cli_sweep.c', 'cli/cli_progress.c', 'cli/json.c')
 aesim_exe = executable('aesim', aesim_cli_sources,
   include_directories : inc, link_with : libaesim, dependencies : [m_dep],
   install : true)
