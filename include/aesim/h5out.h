@@ -17,13 +17,8 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "aesim/api.h"
+#include "aesim/channel.h"
 #include "aesim/error.h"
-
-typedef struct ae_channel {
-  const char *name;
-  const char *units;
-  const char *description;
-} ae_channel;
 
 typedef enum ae_h5_status { AE_H5_COMPLETE = 0, AE_H5_FAILED = 1 } ae_h5_status;
 

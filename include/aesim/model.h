@@ -24,7 +24,7 @@
 #include <stddef.h>
 #include "aesim/api.h"
 #include "aesim/error.h"
-#include "aesim/h5out.h"
+#include "aesim/channel.h"
 #include "aesim/polar.h"
 #include "aesim/scenario.h"
 
