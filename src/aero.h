@@ -1,43 +1,67 @@
 /* aesim (internal) — the shape every aerodynamic model has.
  *
- * A model is a table of function pointers (the OpenFAST module shape, reduced): create /
- * destroy, its augmented states, their initial values and one evaluation that returns the
- * forces and the states' derivatives. Adding a model is one new file that defines an
- * ae_aero_model and one entry in ae_aero_models[] (aero_registry.c); nothing in the
- * integrator or the output code changes. */
+ * A model is a table of function pointers (the OpenFAST module shape, reduced) that also
+ * describes itself: its own scenario keys (section [aero], shown by `aesim keys`, parsed and
+ * checked by the scenario layer), its augmented states (names, units, initial values) and
+ * its extra output channels. Adding a model is one new file that defines an ae_aero_model
+ * and one entry in the list `aero_models` of src/meson.build (which generates the
+ * registry); nothing in the scenario layer, the integrator, the analyses or the output code
+ * changes (docs/architecture.md). */
 #ifndef AESIM_AERO_H
 #define AESIM_AERO_H
 
 #include <stddef.h>
+#include "aesim/channel.h"
 #include "aesim/error.h"
 #include "aesim/polar.h"
 #include "aesim/scenario.h"
+#include "keys.h"
 
-/* What the aerodynamic model sees of the rest of the system at one instant. */
+/* What the aerodynamic model sees of the rest of the system at one instant. The rigid-body
+ * motion of the section in the aesim frame; a dof the model does not carry reads 0. */
 typedef struct ae_aero_in {
   double t;
-  double x, theta, xdot, thetadot; /* structure, aesim frame */
-  double U;                        /* mean wind speed, m/s */
-  double w_g, u_g;                 /* vertical (positive up) and along-wind gust, m/s, at
-                                      the model's gust station (gust_station below) */
-  const double *z;                 /* the model's own states */
+  double x, theta, y;          /* heave (m, along +lift), pitch (rad, nose-up), sway (m,
+                                  downstream) */
+  double xdot, thetadot, ydot; /* their rates */
+  double U;                    /* mean wind speed, m/s */
+  double w_g, u_g;             /* vertical (positive up) and along-wind gust, m/s, at the
+                                  model's gust station (gust_station below) */
+  const double *z;             /* the model's own states */
 } ae_aero_in;
 
-/* Its answer. The total aerodynamic load is (Fx, M) − Ma·[ẍ, θ̈]: the apparent-mass part
- * moves into the mass matrix instead of lagging one step behind. */
+/* Its answer. The total aerodynamic load on dof kind i is F[i] − Σ_j Ma[i][j]·q̈_j: the
+ * apparent-mass part moves into the mass matrix instead of lagging one step behind. */
 typedef struct ae_aero_out {
-  double Fx;       /* heave force along +x, N/m */
-  double M;        /* pitching moment about the elastic axis, nose-up, N·m/m */
-  double Ma[2][2]; /* apparent mass */
+  double F[AE_MAX_DOFS];              /* by ae_dof_kind: F_x (N/m, along +x), M (N·m/m about
+                                         the elastic axis, nose-up), F_y (N/m, downstream) */
+  double Ma[AE_MAX_DOFS][AE_MAX_DOFS]; /* apparent mass, by dof kind */
   /* for output */
   double alpha, psi, Vr;  /* angle of attack, inflow angle (rad), relative speed (m/s) */
   double alpha_eff;       /* angle looked up in the polar (= alpha for quasi-steady) */
   double cl, cd, cm;      /* coefficients at alpha_eff (cm about the elastic axis) */
 } ae_aero_out;
 
+/* What a model is built from: the resolved scenario (the model keeps the pointer: it lives
+ * as long as the ae_model), the polar, and the values of its own keys in the order of its
+ * key table. */
+typedef struct ae_aero_setup {
+  const ae_params *p;
+  const ae_polar *polar;
+  const ae_key_value *keys;
+} ae_aero_setup;
+
 typedef struct ae_aero_model {
   const char *name;
-  int (*create)(const ae_params *p, const ae_polar *polar, void **self, ae_error *err);
+  const char *summary; /* one line for `aesim keys` and messages */
+  /* Its own [aero] keys (may be none). */
+  const ae_key_spec *keys;
+  size_t nkeys;
+  /* Optional: checks across its keys (e.g. one exponent per coefficient), run when the
+   * scenario is read; an error names the key in err->key (without "aero."), the scenario
+   * layer adds the file and line. */
+  int (*check_keys)(const ae_params *p, const ae_key_value *keys, ae_error *err);
+  int (*create)(const ae_aero_setup *setup, void **self, ae_error *err);
   void (*destroy)(void *self);
   size_t (*nstates)(const void *self);
   const char *(*state_name)(const void *self, size_t i);
@@ -52,27 +76,37 @@ typedef struct ae_aero_model {
   int (*state_active)(const void *self, size_t i);
   /* Optional: where the model samples the gust (ae_aero_in.w_g, u_g), as a distance
    * downstream of the leading edge, m. NULL: at point A (a distance b1 upstream of the
-   * elastic axis), where the quasi-steady inflow is taken (DESIGN.md). */
+   * elastic axis), where the quasi-steady inflow is taken. */
   double (*gust_station)(const void *self);
+  /* Optional extra output channels, beyond the common ones every model fills in
+   * ae_aero_out (α, ψ, Vr, coefficients): their description and their values at an
+   * instant (called after eval with the same input and its output). */
+  size_t (*nchannels)(const void *self);
+  const ae_channel *(*channel)(const void *self, size_t i);
+  void (*channel_values)(const void *self, const ae_aero_in *in, const ae_aero_out *out,
+                         double *values);
 } ae_aero_model;
 
-/* Registry: NULL-terminated. */
+/* Registry (generated from src/meson.build's aero_models list): NULL-terminated. */
 extern const ae_aero_model *const ae_aero_models[];
 const ae_aero_model *ae_aero_find(const char *name);
 /* "quasi_steady, unsteady, ..." for messages, into buf. */
 void ae_aero_model_list(char *buf, size_t size);
 
-/* Shared by the models: the quasi-steady inflow at point A (DESIGN.md "Nonlinear
- * quasi-steady forces"). */
+/* Shared by the models: the quasi-steady inflow at point A. */
 typedef struct ae_inflow {
   double VX, VZ, Vr2, psi;
 } ae_inflow;
 void ae_inflow_at_A(const ae_params *p, const ae_aero_in *in, ae_inflow *f);
 
+/* The loads of a lift C_L (perpendicular to the relative wind) and a drag C_D (along it)
+ * on the heave and sway dofs, for a relative wind with inflow angle ψ and dynamic pressure
+ * times area qS: F_x = qS (C_L cos ψ − C_D sin ψ), F_y = qS (C_D cos ψ + C_L sin ψ). */
+void ae_lift_drag_loads(double qS, double cl, double cd, double psi, double *Fx, double *Fy);
+
 /* C_M about the elastic axis from the polar's C_M about its reference point, moved by the
- * normal force's arm (DESIGN.md): C_M,ea = C_M,ref + (e/c)(C_L cos α + C_D sin α), e the
- * distance of the reference point upstream of the elastic axis. Slope likewise. */
-void ae_moment_to_elastic_axis(const ae_params *p, double alpha, const ae_coeffs *c,
-                               double *cm_ea, double *dcm_ea);
+ * normal force's arm: C_M,ea = C_M,ref + (e/c)(C_L cos α + C_D sin α), e the distance of
+ * the reference point upstream of the elastic axis. */
+double ae_moment_to_elastic_axis(const ae_params *p, double alpha, const ae_coeffs *c);
 
 #endif

@@ -1,12 +1,16 @@
-/* aesim — nonlinear quasi-steady aerodynamics (seed 000 slides 16–20; DESIGN.md).
+/* aesim — nonlinear quasi-steady aerodynamics (docs/models.md).
  *
  *   α   = α0 + θ − ψ                                  (ψ the inflow angle at point A)
  *   F_x = ½ρ S Vr² [C_L(α) cos ψ − C_D(α) sin ψ]       heave force along +x
+ *   F_y = ½ρ S Vr² [C_D(α) cos ψ + C_L(α) sin ψ]       sway force, downstream
  *   M   = ½ρ S c Vr² C_M,ea(α)                         moment about the elastic axis
  *
- * The lecture measures x downward with F_L along x; aesim's x points along positive lift,
- * which is what makes an ordinary polar (dC_L/dα ≈ 2π) damp plunge: moving up (ẋ > 0) makes
- * the air come from above (ψ > 0), lowers α and so the lift. No states, no apparent mass. */
+ * (Blevins 1990 §4.3 for heave and pitch; Simiu & Scanlan 1996 §6.2 for the along-wind
+ * component.) Texts that measure x downward with the lift along x map onto these by
+ * x → −x; aesim's x points along positive lift, which is what makes an ordinary polar
+ * (dC_L/dα ≈ 2π) damp plunge: moving up (ẋ > 0) makes the air come from above (ψ > 0),
+ * lowers α and so the lift. Sway ẏ > 0 lowers the relative wind, so the drag damps it by
+ * ρ U S C_D per unit span. No states, no apparent mass, no keys of its own. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,15 +18,15 @@
 #include "aero.h"
 
 typedef struct qs {
-  ae_params p;
+  const ae_params *p;
   const ae_polar *polar;
 } qs;
 
-static int qs_create(const ae_params *p, const ae_polar *polar, void **self, ae_error *err) {
+static int qs_create(const ae_aero_setup *setup, void **self, ae_error *err) {
   qs *q = calloc(1, sizeof *q);
   if (!q) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-  q->p = *p;
-  q->polar = polar;
+  q->p = setup->p;
+  q->polar = setup->polar;
   *self = q;
   return AE_OK;
 }
@@ -38,19 +42,18 @@ static int qs_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
                    ae_error *err) {
   (void)zdot;
   const qs *q = self;
-  const ae_params *p = &q->p;
+  const ae_params *p = q->p;
   ae_inflow f;
   ae_inflow_at_A(p, in, &f);
   double alpha = p->alpha0 + in->theta - f.psi;
   ae_coeffs c;
   int rc = ae_polar_eval(q->polar, alpha, &c, err);
   if (rc) return rc;
-  double cm_ea, dcm_ea;
-  ae_moment_to_elastic_axis(p, alpha, &c, &cm_ea, &dcm_ea);
+  double cm_ea = ae_moment_to_elastic_axis(p, alpha, &c);
   double qS = 0.5 * p->rho * p->area * f.Vr2;
   memset(out, 0, sizeof *out);
-  out->Fx = qS * (c.cl * cos(f.psi) - c.cd * sin(f.psi));
-  out->M = qS * p->chord * cm_ea;
+  ae_lift_drag_loads(qS, c.cl, c.cd, f.psi, &out->F[AE_DOF_HEAVE], &out->F[AE_DOF_SWAY]);
+  out->F[AE_DOF_PITCH] = qS * p->chord * cm_ea;
   out->alpha = alpha;
   out->alpha_eff = alpha;
   out->psi = f.psi;
@@ -63,6 +66,7 @@ static int qs_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
 
 const ae_aero_model ae_aero_quasi_steady = {
     .name = "quasi_steady",
+    .summary = "nonlinear quasi-steady forces from the polar at the exact inflow angle",
     .create = qs_create,
     .destroy = qs_destroy,
     .nstates = qs_nstates,

@@ -40,7 +40,7 @@
 #include "aero.h"
 
 typedef struct us {
-  ae_params p;
+  const ae_params *p;
   const ae_polar *polar;
   double b, a;  /* semichord (m), elastic axis a·b aft of mid-chord */
   size_t nw, nk; /* Wagner terms, Küssner terms (0 when there is no gust) */
@@ -49,19 +49,32 @@ typedef struct us {
   char names[2 * AE_LIST_MAX][16];
 } us;
 
-/* Coefficients of one indicial function: finite A, exponents > 0, equal counts. */
-static int check_indicial(const ae_list *A, const ae_list *b, const char *key_A,
-                          const char *key_b, ae_error *err) {
-  if (A->n != b->n || A->n > AE_LIST_MAX)
-    return ae_error_set(err, AE_ERR_INPUT, NULL, 0, key_b,
-                        "%zu coefficients and %zu exponents: expected one exponent per "
-                        "coefficient (at most %d)", A->n, b->n, AE_LIST_MAX);
-  for (size_t i = 0; i < A->n; i++) {
-    if (!isfinite(A->v[i]))
-      return ae_error_set(err, AE_ERR_INPUT, NULL, 0, key_A, "value %zu is not finite", i + 1);
-    if (!(b->v[i] > 0) || !isfinite(b->v[i]))
-      return ae_error_set(err, AE_ERR_INPUT, NULL, 0, key_b,
-                          "value %zu = %g: expected a finite exponent > 0", i + 1, b->v[i]);
+/* The model's own [aero] keys, in the order of ae_aero_setup.keys. */
+enum { K_WAGNER_A, K_WAGNER_B, K_KUSSNER_A, K_KUSSNER_B, NKEYS };
+static const ae_key_spec KEYS[NKEYS] = {
+    {"wagner_A", AE_KEY_LIST, "0.165, 0.335", "-",
+     "Wagner function phi(s) = 1 - sum A_i exp(-b_i s), s = U t/b (b the semichord): the A_i "
+     "(default R.T. Jones)", 0, NULL},
+    {"wagner_b", AE_KEY_LIST, "0.0455, 0.3", "-", "the Wagner exponents b_i > 0, one per A_i",
+     AE_KEY_POS, NULL},
+    {"kussner_A", AE_KEY_LIST, "0.5, 0.5", "-",
+     "Kussner function psi(s) = 1 - sum A_j exp(-b_j s), s counted from the instant the gust "
+     "front reaches the leading edge: the A_j (default Sears-Sparks)", 0, NULL},
+    {"kussner_b", AE_KEY_LIST, "0.13, 1.0", "-", "the Kussner exponents b_j > 0, one per A_j",
+     AE_KEY_POS, NULL},
+};
+
+/* One exponent per coefficient, for each indicial function (the scenario layer has checked
+ * each value: finite, exponents > 0). */
+static int us_check_keys(const ae_params *p, const ae_key_value *v, ae_error *err) {
+  (void)p;
+  for (int f = 0; f < 2; f++) {
+    const ae_key_value *A = &v[2 * f], *b = &v[2 * f + 1];
+    if (A->list.n != b->list.n)
+      return ae_error_set(err, AE_ERR_INPUT, NULL, 0, KEYS[b->given ? 2 * f + 1 : 2 * f].key,
+                          "%s has %zu values and %s %zu: expected one exponent per "
+                          "coefficient", KEYS[2 * f].key, A->list.n, KEYS[2 * f + 1].key,
+                          b->list.n);
   }
   return AE_OK;
 }
@@ -76,21 +89,22 @@ static double copy_terms(const ae_list *A, const ae_list *b, double *Ad, double 
   return 1.0 - sum;
 }
 
-static int us_create(const ae_params *p, const ae_polar *polar, void **self, ae_error *err) {
-  int rc = check_indicial(&p->wagner_A, &p->wagner_b, "aero.wagner_A", "aero.wagner_b", err);
-  if (!rc) rc = check_indicial(&p->kussner_A, &p->kussner_b, "aero.kussner_A", "aero.kussner_b", err);
+static int us_create(const ae_aero_setup *setup, void **self, ae_error *err) {
+  const ae_params *p = setup->p;
+  const ae_key_value *k = setup->keys;
+  int rc = us_check_keys(p, k, err);
   if (rc) return rc;
   us *u = calloc(1, sizeof *u);
   if (!u) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-  u->p = *p;
-  u->polar = polar;
+  u->p = p;
+  u->polar = setup->polar;
   u->b = 0.5 * p->chord;
   u->a = 2.0 * p->elastic_axis - 1.0;
-  u->nw = p->wagner_A.n;
-  u->phi0 = copy_terms(&p->wagner_A, &p->wagner_b, u->Aw, u->bw);
+  u->nw = k[K_WAGNER_A].list.n;
+  u->phi0 = copy_terms(&k[K_WAGNER_A].list, &k[K_WAGNER_B].list, u->Aw, u->bw);
   /* Küssner states only when a gust is configured: without one they would stay zero. */
-  u->nk = p->gust_type != AE_GUST_NONE ? p->kussner_A.n : 0;
-  u->psi0 = u->nk ? copy_terms(&p->kussner_A, &p->kussner_b, u->Ak, u->bk) : 1.0;
+  u->nk = p->gust_type != AE_GUST_NONE ? k[K_KUSSNER_A].list.n : 0;
+  u->psi0 = u->nk ? copy_terms(&k[K_KUSSNER_A].list, &k[K_KUSSNER_B].list, u->Ak, u->bk) : 1.0;
   for (size_t i = 0; i < u->nw + u->nk; i++)
     snprintf(u->names[i], sizeof u->names[i], i < u->nw ? "wagner_%zu" : "kussner_%zu",
              i < u->nw ? i + 1 : i - u->nw + 1);
@@ -135,10 +149,10 @@ typedef struct kin {
 } kin;
 
 static int us_kinematics(const us *u, const ae_aero_in *in, kin *k, ae_error *err) {
-  k->V = in->U + in->u_g;
+  k->V = in->U + in->u_g - in->ydot;
   if (k->V < 0)
     return ae_error_set(err, AE_ERR_RANGE, NULL, 0, NULL,
-                        "along-wind speed U + u_g = %g m/s < 0 at t = %g s: the unsteady "
+                        "along-wind speed U + u_g - ydot = %g m/s < 0 at t = %g s: the unsteady "
                         "(Wagner) model needs the flow to come from the leading edge",
                         k->V, in->t);
   k->rate = k->V / u->b;
@@ -147,7 +161,7 @@ static int us_kinematics(const us *u, const ae_aero_in *in, kin *k, ae_error *er
   double v34 = in->xdot - u->b * (0.5 - u->a) * in->thetadot;
   k->vz = v34 - in->w_g;
   double inv = k->V > 0 ? 1.0 / k->V : 0.0;
-  k->a34 = u->p.alpha0 + in->theta - v34 * inv;
+  k->a34 = u->p->alpha0 + in->theta - v34 * inv;
   k->ag = in->w_g * inv;
   k->psi = k->vz * inv;
   return AE_OK;
@@ -179,17 +193,17 @@ static double us_lags(const us *u, const kin *k, const double *z, double *zdot) 
 
 /* Apparent mass of thin-airfoil theory about the elastic axis (the ẍ, θ̈ terms of L_nc,
  * M_nc above): symmetric, πρb² [[1, b a], [b a, b²(⅛ + a²)]]. */
-static void us_apparent_mass(const us *u, double Ma[2][2]) {
-  double b = u->b, a = u->a, pr = M_PI * u->p.rho * b * b;
-  Ma[0][0] = pr;
-  Ma[0][1] = Ma[1][0] = pr * b * a;
-  Ma[1][1] = pr * b * b * (0.125 + a * a);
+static void us_apparent_mass(const us *u, double Ma[AE_MAX_DOFS][AE_MAX_DOFS]) {
+  double b = u->b, a = u->a, pr = M_PI * u->p->rho * b * b;
+  Ma[AE_DOF_HEAVE][AE_DOF_HEAVE] = pr;
+  Ma[AE_DOF_HEAVE][AE_DOF_PITCH] = Ma[AE_DOF_PITCH][AE_DOF_HEAVE] = pr * b * a;
+  Ma[AE_DOF_PITCH][AE_DOF_PITCH] = pr * b * b * (0.125 + a * a);
 }
 
 static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, double *zdot,
                    ae_error *err) {
   const us *u = self;
-  const ae_params *p = &u->p;
+  const ae_params *p = u->p;
   kin k;
   int rc = us_kinematics(u, in, &k, err);
   if (rc) return rc;
@@ -197,13 +211,15 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   ae_coeffs c;
   if ((rc = ae_polar_eval(u->polar, alpha_e, &c, err))) return rc;
   double alpha = p->alpha0 + in->theta - k.psi; /* chord to the kinematic inflow */
-  double cm_ea, dcm_ea;
-  ae_moment_to_elastic_axis(p, alpha, &c, &cm_ea, &dcm_ea);
+  double cm_ea = ae_moment_to_elastic_axis(p, alpha, &c);
   double qS = 0.5 * p->rho * k.V * k.V * p->area;
   double b = u->b, pr = M_PI * p->rho * b * b;
   memset(out, 0, sizeof *out);
-  out->Fx = qS * (c.cl * cos(k.psi) - c.cd * sin(k.psi)) + pr * k.V * in->thetadot;
-  out->M = qS * p->chord * cm_ea - pr * k.V * b * (0.5 - u->a) * in->thetadot;
+  /* Sway: the circulatory lift tilted by ψ and the drag; thin-airfoil theory has no
+   * apparent mass for chordwise motion. */
+  ae_lift_drag_loads(qS, c.cl, c.cd, k.psi, &out->F[AE_DOF_HEAVE], &out->F[AE_DOF_SWAY]);
+  out->F[AE_DOF_HEAVE] += pr * k.V * in->thetadot;
+  out->F[AE_DOF_PITCH] = qS * p->chord * cm_ea - pr * k.V * b * (0.5 - u->a) * in->thetadot;
   us_apparent_mass(u, out->Ma);
   out->alpha = alpha;
   out->alpha_eff = alpha_e;
@@ -217,6 +233,10 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
 
 const ae_aero_model ae_aero_unsteady = {
     .name = "unsteady",
+    .summary = "Wagner/Kussner indicial states with apparent mass (docs/models.md)",
+    .keys = KEYS,
+    .nkeys = NKEYS,
+    .check_keys = us_check_keys,
     .create = us_create,
     .destroy = us_destroy,
     .nstates = us_nstates,

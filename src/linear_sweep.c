@@ -17,15 +17,22 @@
 
 struct ae_linear_sweep {
   size_t n_speeds, n;          /* speeds, active states (= modes) */
-  size_t ix, ith;              /* rows of x and θ among the active states (n if locked) */
-  double semichord, m, J;
+  /* The structure, from the model's dof table, by ae_dof_kind: */
+  size_t row[AE_MAX_DOFS];     /* row of the dof's q among the active states (n: absent or
+                                  locked) */
+  double mass[AE_MAX_DOFS];    /* diagonal of the mass matrix, for modal energy fractions */
+  double scale[AE_MAX_DOFS];   /* ae_dof.scale */
+  const char *dof_name[AE_MAX_DOFS];
+  size_t pitch_q;              /* state index of θ */
+  size_t alpha_eff;            /* output channel of the angle looked up in the polar */
+  double semichord;
   double *U;                   /* n_speeds */
   int *found;                  /* n_speeds */
   double *theta_eq;            /* n_speeds */
   double complex *lam;         /* n_speeds × n, tracked */
-  double complex *shape;       /* n_speeds × n × 2: x and θ components, tracked */
+  double complex *shape;       /* n_speeds × n × AE_MAX_DOFS: dof components by kind, tracked */
   char (*label)[32];           /* n */
-  ae_critical crit[64];
+  ae_critical crit[AE_MAX_CRITICAL];
   size_t n_crit;
 };
 
@@ -36,6 +43,7 @@ const char *ae_critical_type_name(ae_critical_type t) {
   case AE_CRIT_GALLOPING: return "galloping";
   case AE_CRIT_TORSIONAL_GALLOPING: return "torsional_galloping";
   case AE_CRIT_POLAR_LIMIT: return "polar_range_limit";
+  case AE_CRIT_ALONG_WIND: return "along_wind_instability";
   }
   return "unknown";
 }
@@ -43,12 +51,11 @@ const char *ae_critical_type_name(ae_critical_type t) {
 int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
                        ae_error *err) {
   size_t N = ae_model_nstates(m);
-  if (N > 64) return ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "%zu states: at most 64", N);
   ae_model_set_speed(m, U);
   memset(pt, 0, sizeof *pt);
   pt->U = U;
   if (y_guess) memcpy(pt->y_eq, y_guess, N * sizeof(double));
-  size_t idx[64];
+  size_t idx[AE_MAX_STATES];
   ae_linear_active_states(m, idx, &pt->n);
   ae_error e;
   if (ae_linear_equilibrium(m, pt->y_eq, &e)) {
@@ -120,24 +127,45 @@ static int assign(const ae_linear_point *pt, const double complex *pred, const d
   return 0;
 }
 
-static void store_shape(ae_linear_sweep *s, size_t i, size_t k, const ae_linear_point *pt, size_t j) {
-  double complex x = s->ix < s->n ? pt->V[s->ix * pt->n + j] : 0;
-  double complex th = s->ith < s->n ? pt->V[s->ith * pt->n + j] : 0;
-  s->shape[(i * s->n + k) * 2] = x;
-  s->shape[(i * s->n + k) * 2 + 1] = th;
+/* The dof components (by kind; 0 for an absent or locked dof) of eigenvector j of pt. */
+static void dof_components(const ae_linear_sweep *s, const ae_linear_point *pt, size_t j,
+                           double complex *q) {
+  for (int d = 0; d < AE_MAX_DOFS; d++) q[d] = s->row[d] < s->n ? pt->V[s->row[d] * pt->n + j] : 0;
 }
 
-/* Heave fraction of a mode: m|x|²/(m|x|² + J|θ|²). */
-static double heave_fraction(const ae_linear_sweep *s, double complex x, double complex th) {
-  double ex = s->m * creal(x * conj(x)), et = s->J * creal(th * conj(th));
-  return ex + et > 0 ? ex / (ex + et) : 0.5;
+static void store_shape(ae_linear_sweep *s, size_t i, size_t k, const ae_linear_point *pt, size_t j) {
+  dof_components(s, pt, j, s->shape + (i * s->n + k) * AE_MAX_DOFS);
+}
+
+/* Energy fractions of a mode by dof kind: M_ii|q_i|² / Σ M_jj|q_j|² (equal shares when the
+ * mode has no structural part). */
+static void dof_fractions(const ae_linear_sweep *s, const double complex *q, double *f) {
+  double e[AE_MAX_DOFS], total = 0;
+  int moving = 0;
+  for (int d = 0; d < AE_MAX_DOFS; d++) {
+    e[d] = s->mass[d] * creal(q[d] * conj(q[d]));
+    total += e[d];
+    moving += s->row[d] < s->n;
+  }
+  for (int d = 0; d < AE_MAX_DOFS; d++)
+    f[d] = total > 0 ? e[d] / total : (s->row[d] < s->n ? 1.0 / moving : 0.0);
+}
+
+/* The shape numbers of a critical mode: energy fractions, and |x|/(b|θ|) with the phase of
+ * x relative to θ. */
+static void describe_mode(const ae_linear_sweep *s, const double complex *q, ae_critical *c) {
+  double complex x = q[AE_DOF_HEAVE], th = q[AE_DOF_PITCH];
+  dof_fractions(s, q, c->dof_fraction);
+  c->heave_fraction = c->dof_fraction[AE_DOF_HEAVE];
+  c->amplitude_ratio = cabs(th) > 0 ? cabs(x) / (cabs(th) * s->semichord) : INFINITY;
+  c->phase_deg = cabs(th) > 0 && cabs(x) > 0 ? carg(x / th) * 180 / M_PI : 0;
 }
 
 /* Closest eigenvalue of pt to target with the same sign of Im (a pair member, or real). */
 static size_t closest(const ae_linear_point *pt, double complex target, const double complex *vref) {
   size_t best = 0;
   double bc = INFINITY;
-  double complex v[64];
+  double complex v[AE_MAX_STATES];
   for (size_t j = 0; j < pt->n; j++) {
     if (cimag(target) > 0 && cimag(pt->lambda[j]) < 0) continue;
     if (cimag(target) < 0 && cimag(pt->lambda[j]) > 0) continue;
@@ -153,12 +181,12 @@ typedef struct crossing_fn {
   ae_model *m;
   const double *y_guess;
   double complex target;
-  double complex vref[64];
+  double complex vref[AE_MAX_STATES];
   ae_linear_point *pt;
   size_t j;
   int ok;
   int use_det;        /* real crossing: root of det A instead of one eigenvalue's Re */
-  double scale[64];   /* |λ_k| at the bracket start, for det A */
+  double scale[AE_MAX_STATES]; /* |λ_k| at the bracket start, for det A */
 } crossing_fn;
 
 static double crossing_eval(crossing_fn *f, double U) {
@@ -229,7 +257,7 @@ static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
   /* Reference eigenvector: the mode's shape at the bracket start, re-evaluated. */
   crossing_eval(f, s->U[i - 1]);
   if (f->ok) {
-    size_t j0 = closest(pt, l0, (double complex[64]){0});
+    size_t j0 = closest(pt, l0, (double complex[AE_MAX_STATES]){0});
     unit_vector(pt, j0, f->vref);
     f->target = 0.5 * (l0 + l1);
     if (real0 || real1) {
@@ -247,23 +275,26 @@ static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
           if (cimag(pt->lambda[q]) == 0 && fabs(creal(pt->lambda[q])) < best)
             best = fabs(creal(pt->lambda[q])), f->j = q;
       }
-      double complex lam = pt->lambda[f->j];
-      double complex x = s->ix < s->n ? pt->V[s->ix * pt->n + f->j] : 0;
-      double complex th = s->ith < s->n ? pt->V[s->ith * pt->n + f->j] : 0;
+      double complex lam = pt->lambda[f->j], q[AE_MAX_DOFS];
+      dof_components(s, pt, f->j, q);
       ae_critical *c = &s->crit[s->n_crit++];
       memset(c, 0, sizeof *c);
       c->U = U;
       c->mode = k;
       c->frequency_hz = fabs(cimag(lam)) / (2 * M_PI);
-      c->heave_fraction = heave_fraction(s, x, th);
-      c->amplitude_ratio = cabs(th) > 0 ? cabs(x) / (cabs(th) * s->semichord) : INFINITY;
-      c->phase_deg = cabs(th) > 0 && cabs(x) > 0 ? carg(x / th) * 180 / M_PI : 0;
+      describe_mode(s, q, c);
       c->direction = creal(l1) > creal(l0) ? 1 : -1;
+      /* A complex pair is classified by the dof that carries its energy: one dof alone
+       * (moving alone, or > 98 % of the modal energy) is a single-dof instability. */
       int real = fabs(cimag(lam)) <= 1e-9 * (1 + cabs(lam));
+      unsigned mv = p->moving_dofs;
       if (real) c->type = AE_CRIT_DIVERGENCE;
-      else if (p->dofs == AE_DOFS_HEAVE || c->heave_fraction > 0.98) c->type = AE_CRIT_GALLOPING;
-      else if (p->dofs == AE_DOFS_PITCH || c->heave_fraction < 0.02)
+      else if (mv == AE_DOF_BIT(AE_DOF_HEAVE) || c->dof_fraction[AE_DOF_HEAVE] > 0.98)
+        c->type = AE_CRIT_GALLOPING;
+      else if (mv == AE_DOF_BIT(AE_DOF_PITCH) || c->dof_fraction[AE_DOF_PITCH] > 0.98)
         c->type = AE_CRIT_TORSIONAL_GALLOPING;
+      else if (mv == AE_DOF_BIT(AE_DOF_SWAY) || c->dof_fraction[AE_DOF_SWAY] > 0.98)
+        c->type = AE_CRIT_ALONG_WIND;
       else c->type = AE_CRIT_FLUTTER;
     }
   }
@@ -303,7 +334,7 @@ static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const 
   for (int it = 0; it < 200 && hi - lo > 1e-10 * hi; it++) {
     double mid = 0.5 * (lo + hi);
     if (ae_linear_at_speed(m, mid, y, pt, &e) == 0 && det_sign(pt) == sign0 &&
-        !(fabs(pt->y_eq[1] - theta_far) < fabs(pt->y_eq[1] - y[1]))) {
+        !(fabs(pt->y_eq[s->pitch_q] - theta_far) < fabs(pt->y_eq[s->pitch_q] - y[s->pitch_q]))) {
       lo = mid;
       memcpy(y, pt->y_eq, N * sizeof *y);
     } else {
@@ -325,20 +356,22 @@ static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const 
      * the square root of the distance in U, and Newton loses the branch a little before the
      * fold where the Jacobian becomes singular, so "small" is 1e-2 of the spectrum (a branch
      * ended by the polar's range has an ordinary spectrum) ... */
-    double out[64], alo, ahi;
+    double alo, ahi, *out = malloc(ae_model_noutputs(m) * sizeof *out);
     ae_polar_range(ae_model_polar(m), &alo, &ahi);
-    int at_edge = ae_model_noutputs(m) <= 64 && ae_model_outputs(m, 0.0, pt->y_eq, out, &e) == 0 &&
-                  fmin(fabs(out[1] - alo), fabs(out[1] - ahi)) < 1e-4 * (ahi - alo);
+    int at_edge = out && ae_model_outputs(m, 0.0, pt->y_eq, out, &e) == 0 &&
+                  fmin(fabs(out[s->alpha_eff] - alo), fabs(out[s->alpha_eff] - ahi)) <
+                      1e-4 * (ahi - alo);
+    free(out);
     /* ... or the equilibrium ran away (a moment linear in α: θ_eq → ∞ at U_D). */
-    int runaway = fabs(pt->y_eq[1]) > 1.0 + 100.0 * fabs(ya[1]);
+    int runaway = fabs(pt->y_eq[s->pitch_q]) > 1.0 + 100.0 * fabs(ya[s->pitch_q]);
     if (best <= 1e-2 * largest || runaway) report = 1;
     /* Otherwise the branch ended because α reached the end of a refusing table; anything
      * else (Newton lost for another reason) is not reported as a critical speed. */
     else if (at_edge) report = 1, c.type = AE_CRIT_POLAR_LIMIT;
-    double complex x = s->ix < s->n ? pt->V[s->ix * pt->n + j] : 0;
-    double complex th = s->ith < s->n ? pt->V[s->ith * pt->n + j] : 0;
-    c.heave_fraction = heave_fraction(s, x, th);
-    c.amplitude_ratio = cabs(th) > 0 ? cabs(x) / (cabs(th) * s->semichord) : INFINITY;
+    double complex q[AE_MAX_DOFS];
+    dof_components(s, pt, j, q);
+    describe_mode(s, q, &c);
+    c.phase_deg = 0;
   }
   if (report) s->crit[s->n_crit++] = c;
   free(pt);
@@ -348,12 +381,19 @@ static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const 
 static void label_modes(ae_linear_sweep *s, const ae_linear_point *pt, const size_t *perm) {
   for (size_t k = 0; k < s->n; k++) {
     size_t j = perm[k];
-    double complex x = s->ix < s->n ? pt->V[s->ix * pt->n + j] : 0;
-    double complex th = s->ith < s->n ? pt->V[s->ith * pt->n + j] : 0;
-    double struct_mag = cabs(x) / s->semichord + cabs(th), total = 0;
+    double complex q[AE_MAX_DOFS];
+    double f[AE_MAX_DOFS], struct_mag = 0, total = 0;
+    dof_components(s, pt, j, q);
+    dof_fractions(s, q, f);
+    const char *dof = "heave";
+    double best = -1;
+    for (int d = 0; d < AE_MAX_DOFS; d++) {
+      struct_mag += cabs(q[d]) / s->scale[d];
+      /* the dof that carries most of the mode's energy names it (ties: heave first) */
+      if (s->dof_name[d] && f[d] > best + 1e-12) best = f[d], dof = s->dof_name[d];
+    }
     for (size_t i = 0; i < pt->n; i++) total += cabs(pt->V[i * pt->n + j]);
     int complex_mode = fabs(cimag(pt->lambda[j])) > 1e-9 * (1 + cabs(pt->lambda[j]));
-    const char *dof = heave_fraction(s, x, th) >= 0.5 ? "heave" : "pitch";
     if (complex_mode) snprintf(s->label[k], sizeof s->label[k], "%s%s", dof, cimag(pt->lambda[j]) < 0 ? " (conjugate)" : "");
     else if (struct_mag < 0.1 * total) snprintf(s->label[k], sizeof s->label[k], "aerodynamic lag");
     else snprintf(s->label[k], sizeof s->label[k], "%s (real)", dof);
@@ -363,8 +403,7 @@ static void label_modes(ae_linear_sweep *s, const ae_linear_point *pt, const siz
 int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_linear_sweep **out,
                         ae_error *err) {
   *out = NULL;
-  size_t N = ae_model_nstates(m), idx[64], n;
-  if (N > 64) return ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "%zu states: at most 64", N);
+  size_t N = ae_model_nstates(m), idx[AE_MAX_STATES], n;
   ae_linear_active_states(m, idx, &n);
   const ae_params *p = ae_model_params(m);
   ae_linear_sweep *s = calloc(1, sizeof *s);
@@ -377,7 +416,7 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
     s->found = calloc(n_speeds, sizeof *s->found);
     s->theta_eq = calloc(n_speeds, sizeof *s->theta_eq);
     s->lam = calloc(n_speeds * n, sizeof *s->lam);
-    s->shape = calloc(n_speeds * n * 2, sizeof *s->shape);
+    s->shape = calloc(n_speeds * n * AE_MAX_DOFS, sizeof *s->shape);
     s->label = calloc(n, sizeof *s->label);
   }
   int rc = AE_OK;
@@ -388,16 +427,30 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
   }
   s->n_speeds = n_speeds;
   s->n = n;
-  s->ix = s->ith = n;
-  for (size_t i = 0; i < n; i++) {
-    if (idx[i] == 0) s->ix = i;
-    if (idx[i] == 1) s->ith = i;
+  size_t nd = ae_model_ndofs(m);
+  double *M = malloc(nd * nd * sizeof *M);
+  if (!M) {
+    rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+    goto done;
   }
+  ae_model_mass_matrix(m, M);
+  for (int d = 0; d < AE_MAX_DOFS; d++) s->row[d] = n, s->scale[d] = 1.0;
+  for (size_t d = 0; d < nd; d++) {
+    const ae_dof *dof = ae_model_dof(m, d);
+    s->mass[dof->kind] = M[d * nd + d];
+    s->scale[dof->kind] = dof->scale;
+    s->dof_name[dof->kind] = dof->long_name;
+    if (dof->kind == AE_DOF_PITCH) s->pitch_q = dof->q;
+    for (size_t i = 0; i < n; i++)
+      if (idx[i] == dof->q) s->row[dof->kind] = i;
+  }
+  free(M);
+  for (size_t k = 0; k < ae_model_noutputs(m); k++)
+    if (!strcmp(ae_model_output_channel(m, k)->name, "alpha_eff")) s->alpha_eff = k;
   s->semichord = 0.5 * p->chord;
-  s->m = p->m;
-  s->J = p->J;
   ae_model_initial_state(m, y_guess, err);
-  for (size_t i = 0; i < N; i++) if (i < 4) y_guess[i] = 0; /* start from rest */
+  for (size_t i = 0; i < N; i++) /* start from rest: the structure at 0 */
+    if (ae_model_state(m, i)->owner == AE_STATE_STRUCTURE) y_guess[i] = 0;
   long prev = -1, prev2 = -1;
   for (size_t i = 0; i < n_speeds; i++) {
     s->U[i] = speeds[i];
@@ -415,10 +468,10 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
     /* A jump of the equilibrium far larger than the branch's own drift: the continued branch
      * ended (fold) and Newton found another one. */
     if (!r && consecutive) {
-      double jump = fabs(pt->y_eq[1] - y_guess[1]);
+      double jump = fabs(pt->y_eq[s->pitch_q] - y_guess[s->pitch_q]);
       double drift = prev2 >= 0 ? fabs(s->theta_eq[prev] - s->theta_eq[prev2]) : 0;
       if (jump > 0.05 && jump > 5 * drift) {
-        locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], pt->y_eq[1], N);
+        locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], pt->y_eq[s->pitch_q], N);
         ae_model_set_speed(m, speeds[i]); /* pt still holds U_i's analysis */
         jumped = 1;
       }
@@ -429,7 +482,7 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
       goto done;
     }
     s->found[i] = 1;
-    s->theta_eq[i] = pt->y_eq[1];
+    s->theta_eq[i] = pt->y_eq[s->pitch_q];
     memcpy(y_guess, pt->y_eq, N * sizeof *y_guess);
     if (prev < 0) {
       for (size_t k = 0; k < n; k++) perm[k] = k;
@@ -494,8 +547,12 @@ double complex ae_linear_sweep_eigenvalue(const ae_linear_sweep *s, size_t i, si
 }
 void ae_linear_sweep_shape(const ae_linear_sweep *s, size_t i, size_t k, double complex *x,
                            double complex *theta) {
-  *x = s->shape[(i * s->n + k) * 2];
-  *theta = s->shape[(i * s->n + k) * 2 + 1];
+  *x = ae_linear_sweep_dof_shape(s, i, k, AE_DOF_HEAVE);
+  *theta = ae_linear_sweep_dof_shape(s, i, k, AE_DOF_PITCH);
+}
+double complex ae_linear_sweep_dof_shape(const ae_linear_sweep *s, size_t i, size_t k,
+                                         ae_dof_kind kind) {
+  return (unsigned)kind < AE_MAX_DOFS ? s->shape[(i * s->n + k) * AE_MAX_DOFS + kind] : 0;
 }
 const char *ae_linear_sweep_mode_label(const ae_linear_sweep *s, size_t k) { return s->label[k]; }
 double ae_linear_sweep_equilibrium_theta(const ae_linear_sweep *s, size_t i) { return s->theta_eq[i]; }

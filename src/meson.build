@@ -4,10 +4,8 @@ aesim_sources = files(
   'h5out.c',
   'scenario.c',
   'aero_common.c',
-  'aero_quasi_steady.c',
-  'aero_unsteady.c',
   'gust.c',
-  'aero_registry.c',
+  'structure.c',
   'model.c',
   'simulate.c',
   'run.c',
@@ -21,14 +19,40 @@ aesim_sources = files(
 )
 aesim_deps = [m_dep, thread_dep, sundials_dep, lapacke_dep, blas_dep, hdf5_dep]
 
+# The aerodynamic models: [name, file]. The file defines `const ae_aero_model ae_aero_NAME`
+# (src/aero.h); the registry is generated from this list, so adding a model is one file and
+# one line here (docs/architecture.md).
+aero_models = [
+  ['quasi_steady', 'aero_quasi_steady.c'],
+  ['unsteady', 'aero_unsteady.c'],
+]
+aero_registry_template = files('aero_registry.c.in')
+
+# Generates the registry source for a list of models (also used by tests/ to add a model).
+aero_model_sources = []
+aero_externs = []
+aero_entries = []
+foreach am : aero_models
+  aero_model_sources += files(am[1])
+  aero_externs += 'extern const ae_aero_model ae_aero_' + am[0] + ';'
+  aero_entries += '    &ae_aero_' + am[0] + ','
+endforeach
+aesim_sources += aero_model_sources
+aero_registry_c = configure_file(input : aero_registry_template, output : 'aero_registry.c',
+  configuration : {'AERO_EXTERNS' : '\n'.join(aero_externs),
+                   'AERO_ENTRIES' : '\n'.join(aero_entries)})
+src_inc = include_directories('.')
+
 # All objects, for white-box tests; the shared library exports only AE_API symbols.
 aesim_core = static_library('aesim_core', aesim_sources,
   include_directories : inc, dependencies : aesim_deps, pic : true)
-libaesim = shared_library('aesim', link_whole : aesim_core,
+aesim_registry = static_library('aesim_registry', aero_registry_c,
+  include_directories : [inc, src_inc], dependencies : aesim_deps, pic : true)
+libaesim = shared_library('aesim', link_whole : [aesim_core, aesim_registry],
   include_directories : inc, dependencies : aesim_deps, version : meson.project_version(),
   install : true)
-aesim_dep = declare_dependency(link_with : aesim_core, include_directories : inc,
-  dependencies : aesim_deps)
+aesim_dep = declare_dependency(link_with : [aesim_core, aesim_registry],
+  include_directories : inc, dependencies : aesim_deps)
 
 # The command-line program (src/cli/): argument parsing, terminal and JSON output, using only
 # the library's public API. Defined here so that it is built as build/src/aesim.

@@ -24,20 +24,20 @@
 
 /* ---------------------------------------------------------------- key table */
 
-typedef enum key_kind {
-  KK_NUM,    /* real number, SI */
-  KK_DEG,    /* real number given in degrees (or deg/s), stored in radians */
-  KK_INT,    /* integer */
-  KK_CHOICE, /* one of a list of words, stored as the enum's int index */
-  KK_PATH,   /* a file path */
-  KK_LIST    /* comma-separated reals into an ae_list (flags apply to each element) */
-} key_kind;
-
+/* Kinds and flags are those of keys.h (shared with the aerodynamic models' own keys), plus
+ * the dof list of structure.dofs. */
+typedef int key_kind;
 enum {
-  KF_POS = 1u << 0,    /* must be > 0 */
-  KF_NONNEG = 1u << 1, /* must be >= 0 */
-  KF_FRAC = 1u << 2    /* must be within [0, 1] */
+  KK_NUM = AE_KEY_NUM,
+  KK_DEG = AE_KEY_DEG,
+  KK_INT = AE_KEY_INT,
+  KK_CHOICE = AE_KEY_CHOICE,
+  KK_PATH = AE_KEY_PATH,
+  KK_LIST = AE_KEY_LIST,
+  KK_MATRIX = AE_KEY_MATRIX,
+  KK_DOFS = AE_KEY_MATRIX + 1 /* comma-separated dof names into a bit mask */
 };
+enum { KF_POS = AE_KEY_POS, KF_NONNEG = AE_KEY_NONNEG, KF_FRAC = AE_KEY_FRAC };
 
 typedef struct key_def {
   const char *section;
@@ -57,7 +57,8 @@ static const char *const method_choices[] = {"bdf", "adams", NULL};
 static const char *const model_choices[] = {"table", "linear", "parkinson_smith", NULL};
 static const char *const interp_choices[] = {"linear", "pchip", "akima", NULL};
 static const char *const extend_choices[] = {"refuse", "viterna", NULL};
-static const char *const dofs_choices[] = {"both", "heave", "pitch", NULL};
+/* structure.dofs: names of ae_dof_kind in order; "both" is heave and pitch. */
+static const char *const dof_names[] = {"heave", "pitch", "sway", NULL};
 /* Same order as ae_gust_type / ae_gust_spectrum. */
 static const char *const gust_choices[] = {"none", "sharp_edged", "one_minus_cosine",
                                            "turbulence", "file", NULL};
@@ -76,11 +77,13 @@ static const char *const alpha_limit_choices[] = {"auto", "polar", "none", NULL}
   {sec, key, KK_CHOICE, P(field), def, "-", meaning, 0, list, 0}
 #define LIST(sec, key, field, def, units, flags, meaning) \
   {sec, key, KK_LIST, P(field), def, units, meaning, flags, NULL, 0}
+#define MATRIX(sec, key, field, units, meaning) \
+  {sec, key, KK_MATRIX, P(field), NULL, units, meaning, 0, NULL, 0}
 
 /* Keys whose value is resolved in resolve_structure()/resolve_polar() store into a
  * scratch area: the "alternatives" (lecture k, c, l; damping ratios; static unbalance). */
 typedef struct alt_values {
-  double k, c, l, zeta_x, zeta_theta, static_unbalance;
+  double k, c, l, zeta_x, zeta_theta, zeta_y, static_unbalance;
 } alt_values;
 
 static const key_def KEYS[] = {
@@ -111,16 +114,39 @@ static const key_def KEYS[] = {
      "lecture form: two dampers c/2 at +-l; c_x = c, c_theta = c*l^2", KF_NONNEG, NULL, 1},
     {"structure", "l", KK_NUM, 0, NULL, "m", "lecture form: half-distance of the springs",
      KF_POS, NULL, 1},
-    CHOICE("structure", "dofs", dofs, "both", dofs_choices,
-           "moving degrees of freedom: both, heave (pitch locked at 0) or pitch (heave locked)"),
+    NUM("structure", "k_y", k_y, NULL, "N/m/m", KF_NONNEG,
+        "sway (along-wind) stiffness (required when sway moves)"),
+    NUM("structure", "c_y", c_y, NULL, "N*s/m/m", KF_NONNEG,
+        "sway damping (alternative: zeta_y); default 0"),
+    {"structure", "zeta_y", KK_NUM, 0, NULL, "-",
+     "sway damping ratio, c_y = 2*zeta_y*sqrt(k_y*m)", KF_NONNEG, NULL, 1},
+    {"structure", "dofs", KK_DOFS, P(moving_dofs), "heave, pitch", "-",
+     "moving degrees of freedom, a comma-separated list of heave, pitch, sway (both = heave, "
+     "pitch); a locked dof stays at 0. Sway y is the along-wind displacement, resisted by "
+     "k_y, c_y and loaded by the drag; its mass is m", 0, NULL, 0},
+    MATRIX("structure", "mass_matrix", mass_matrix, "kg/m, kg*m/m, kg*m^2/m",
+           "full mass matrix over the moving dofs (order heave, pitch, sway), row by row, "
+           "symmetric positive definite; replaces m, J, x_cg (m is then its heave or sway "
+           "diagonal)"),
+    MATRIX("structure", "damping_matrix", damping_matrix, "SI",
+           "full damping matrix over the moving dofs, row by row, symmetric; replaces the "
+           "per-dof damping keys"),
+    MATRIX("structure", "stiffness_matrix", stiffness_matrix, "SI",
+           "full stiffness matrix over the moving dofs, row by row, symmetric; replaces the "
+           "per-dof stiffness keys"),
     /* [nonlinear] */
-    NUM("nonlinear", "k3_x", k3_x, "0", "N/m^3/m", 0, "cubic heave spring: force k3_x*x^3"),
-    NUM("nonlinear", "k3_theta", k3_theta, "0", "N*m/rad^3/m", 0,
+    NUM("nonlinear", "k3_x", k3[AE_DOF_HEAVE], "0", "N/m^3/m", 0,
+        "cubic heave spring: force k3_x*x^3"),
+    NUM("nonlinear", "k3_theta", k3[AE_DOF_PITCH], "0", "N*m/rad^3/m", 0,
         "cubic pitch spring: moment k3_theta*theta^3 (> 0 hardening)"),
-    NUM("nonlinear", "freeplay_x", freeplay_x, "0", "m", KF_NONNEG,
+    NUM("nonlinear", "k3_y", k3[AE_DOF_SWAY], "0", "N/m^3/m", 0,
+        "cubic sway spring: force k3_y*y^3"),
+    NUM("nonlinear", "freeplay_x", freeplay[AE_DOF_HEAVE], "0", "m", KF_NONNEG,
         "half-width of the heave dead band: no linear spring force while |x| < freeplay_x"),
-    DEGK("nonlinear", "freeplay_theta_deg", freeplay_theta, "0", "deg", KF_NONNEG,
+    DEGK("nonlinear", "freeplay_theta_deg", freeplay[AE_DOF_PITCH], "0", "deg", KF_NONNEG,
          "half-width of the pitch dead band"),
+    NUM("nonlinear", "freeplay_y", freeplay[AE_DOF_SWAY], "0", "m", KF_NONNEG,
+        "half-width of the sway dead band"),
     /* [geometry] */
     NUM("geometry", "chord", chord, NULL, "m", KF_POS, "chord c (required)"),
     NUM("geometry", "area", area, NULL, "m^2/m", KF_POS,
@@ -139,19 +165,9 @@ static const key_def KEYS[] = {
            "(seed 000: V_X = U, arm velocity b1*thetadot)"),
     /* [aero] */
     {"aero", "model", KK_PATH, P(aero_model), "quasi_steady", "-",
-     "aerodynamic model: quasi_steady (nonlinear quasi-steady, seed 000) or unsteady "
-     "(Wagner/Kussner indicial states with apparent mass, seed 001 ch. 13; docs/models.md)",
+     "aerodynamic model: quasi_steady (nonlinear quasi-steady) or unsteady (Wagner/Kussner "
+     "indicial states with apparent mass; docs/models.md). Each model's own keys follow",
      0, NULL, sizeof(((ae_params *)0)->aero_model)},
-    LIST("aero", "wagner_A", wagner_A, "0.165, 0.335", "-", 0,
-         "model = unsteady: Wagner function phi(s) = 1 - sum A_i exp(-b_i s), s = U t/b "
-         "(b the semichord): the A_i (default R.T. Jones)"),
-    LIST("aero", "wagner_b", wagner_b, "0.0455, 0.3", "-", KF_POS,
-         "model = unsteady: the Wagner exponents b_i > 0, one per A_i"),
-    LIST("aero", "kussner_A", kussner_A, "0.5, 0.5", "-", 0,
-         "model = unsteady: Kussner function psi(s) = 1 - sum A_j exp(-b_j s), s counted from "
-         "the instant the gust front reaches the leading edge: the A_j (default Sears-Sparks)"),
-    LIST("aero", "kussner_b", kussner_b, "0.13, 1.0", "-", KF_POS,
-         "model = unsteady: the Kussner exponents b_j > 0, one per A_j"),
     /* [polar] */
     CHOICE("polar", "model", polar_model, "table", model_choices,
            "table (CSV file), linear (analytic thin-airfoil-like) or parkinson_smith "
@@ -180,10 +196,12 @@ static const key_def KEYS[] = {
     NUM("polar", "A5", ps_A[2], "6270", "-", 0, "model = parkinson_smith"),
     NUM("polar", "A7", ps_A[3], "59900", "-", 0, "model = parkinson_smith"),
     /* [initial] */
-    NUM("initial", "x", x0, "0", "m", 0, "initial heave"),
-    DEGK("initial", "theta_deg", theta0, "0", "deg", 0, "initial pitch"),
-    NUM("initial", "xdot", xdot0, "0", "m/s", 0, "initial heave velocity"),
-    DEGK("initial", "thetadot_deg_s", thetadot0, "0", "deg/s", 0, "initial pitch rate"),
+    NUM("initial", "x", q0[AE_DOF_HEAVE], "0", "m", 0, "initial heave"),
+    DEGK("initial", "theta_deg", q0[AE_DOF_PITCH], "0", "deg", 0, "initial pitch"),
+    NUM("initial", "y", q0[AE_DOF_SWAY], "0", "m", 0, "initial sway"),
+    NUM("initial", "xdot", qdot0[AE_DOF_HEAVE], "0", "m/s", 0, "initial heave velocity"),
+    DEGK("initial", "thetadot_deg_s", qdot0[AE_DOF_PITCH], "0", "deg/s", 0, "initial pitch rate"),
+    NUM("initial", "ydot", qdot0[AE_DOF_SWAY], "0", "m/s", 0, "initial sway velocity"),
     /* [solver] */
     CHOICE("solver", "method", method, "bdf", method_choices,
            "CVODE linear multistep method: bdf (stiff, Newton with dense Jacobian) or adams"),
@@ -309,15 +327,61 @@ static double *alt_slot(alt_values *a, const char *key) {
   if (!strcmp(key, "l")) return &a->l;
   if (!strcmp(key, "zeta_x")) return &a->zeta_x;
   if (!strcmp(key, "zeta_theta")) return &a->zeta_theta;
+  if (!strcmp(key, "zeta_y")) return &a->zeta_y;
   if (!strcmp(key, "static_unbalance")) return &a->static_unbalance;
   return NULL;
 }
 
-size_t ae_scenario_key_count(void) { return N_KEYS; }
+/* The aerodynamic models' own keys (aero.h) live in section [aero], listed right after
+ * aero.model: they are found through the registry, so a new model needs no edit here. */
+static size_t aero_key_total(void) {
+  size_t n = 0;
+  for (size_t i = 0; ae_aero_models[i]; i++) n += ae_aero_models[i]->nkeys;
+  return n;
+}
+
+static size_t aero_model_key_position(void) {
+  for (size_t i = 0; i < N_KEYS; i++)
+    if (!strcmp(KEYS[i].section, "aero") && !strcmp(KEYS[i].key, "model")) return i;
+  return N_KEYS - 1;
+}
+
+/* The model and its key spec with that name in [aero] (first model that declares it). */
+static const ae_key_spec *find_aero_key(const char *key, const ae_aero_model **model,
+                                        size_t *index) {
+  for (size_t i = 0; ae_aero_models[i]; i++)
+    for (size_t j = 0; j < ae_aero_models[i]->nkeys; j++)
+      if (!strcmp(ae_aero_models[i]->keys[j].key, key)) {
+        if (model) *model = ae_aero_models[i];
+        if (index) *index = j;
+        return &ae_aero_models[i]->keys[j];
+      }
+  return NULL;
+}
+
+size_t ae_scenario_key_count(void) { return N_KEYS + aero_key_total(); }
 
 int ae_scenario_key(size_t i, ae_key_doc *doc) {
-  if (i >= N_KEYS || !doc) return AE_ERR_RANGE;
-  const key_def *k = &KEYS[i];
+  if (i >= ae_scenario_key_count() || !doc) return AE_ERR_RANGE;
+  size_t am = aero_model_key_position(), na = aero_key_total();
+  doc->model = NULL;
+  if (i > am && i <= am + na) {
+    size_t j = i - am - 1;
+    for (size_t m = 0; ae_aero_models[m]; m++) {
+      if (j < ae_aero_models[m]->nkeys) {
+        const ae_key_spec *k = &ae_aero_models[m]->keys[j];
+        doc->section = "aero";
+        doc->key = k->key;
+        doc->units = k->units;
+        doc->default_value = k->def;
+        doc->meaning = k->meaning;
+        doc->model = ae_aero_models[m]->name;
+        return AE_OK;
+      }
+      j -= ae_aero_models[m]->nkeys;
+    }
+  }
+  const key_def *k = &KEYS[i > am ? i - na : i];
   doc->section = k->section;
   doc->key = k->key;
   doc->units = k->units;
@@ -330,6 +394,10 @@ static const key_def *find_key(const char *section, const char *key) {
   for (size_t i = 0; i < N_KEYS; i++)
     if (!strcmp(KEYS[i].section, section) && !strcmp(KEYS[i].key, key)) return &KEYS[i];
   return NULL;
+}
+
+static int is_aero_key(const char *section, const char *key) {
+  return !strcmp(section, "aero") && !find_key(section, key) && find_aero_key(key, NULL, NULL);
 }
 
 static int known_section(const char *section) {
@@ -394,7 +462,7 @@ static int add_entry(ae_scenario *s, const char *section, const char *key, const
   if (!known_section(section))
     return ae_error_set(err, AE_ERR_INPUT, source, line, full,
                         "unknown section [%s] (see docs/scenario.md for the sections)", section);
-  if (!find_key(section, key))
+  if (!find_key(section, key) && !is_aero_key(section, key))
     return ae_error_set(err, AE_ERR_INPUT, source, line, full,
                         "unknown key '%s' in section [%s] (see docs/scenario.md)", key, section);
   for (size_t i = 0; i < s->n_entries; i++) {
@@ -569,11 +637,69 @@ static int set_list(const key_def *k, const char *value, ae_list *out, const cha
   return AE_OK;
 }
 
-static int set_value(ae_scenario *s, alt_values *alt, const key_def *k, const char *value,
-                     const char *source, int line, ae_error *err) {
+/* "heave, pitch, sway" (or "both") into a mask of AE_DOF_BIT. */
+static int set_dofs(const key_def *k, const char *value, unsigned *mask, const char *source,
+                    int line, ae_error *err) {
+  char full[160], buf[MAX_LINE];
+  snprintf(full, sizeof full, "%s.%s", k->section, k->key);
+  snprintf(buf, sizeof buf, "%s", value);
+  unsigned m = 0;
+  for (char *item = buf;;) {
+    char *comma = strchr(item, ',');
+    if (comma) *comma = '\0';
+    char *t = trim(item);
+    unsigned bit = 0;
+    if (!strcmp(t, "both")) bit = AE_DOF_BIT(AE_DOF_HEAVE) | AE_DOF_BIT(AE_DOF_PITCH);
+    for (int i = 0; dof_names[i]; i++)
+      if (!strcmp(t, dof_names[i])) bit = AE_DOF_BIT(i);
+    if (!bit)
+      return ae_error_set(err, AE_ERR_INPUT, source, line, full,
+                          "'%s' is not a degree of freedom: expected a comma-separated list of "
+                          "heave, pitch, sway (or both = heave, pitch)", t);
+    if (m & bit)
+      return ae_error_set(err, AE_ERR_INPUT, source, line, full, "'%s' is listed twice", t);
+    m |= bit;
+    if (!comma) break;
+    item = comma + 1;
+  }
+  *mask = m;
+  return AE_OK;
+}
+
+/* "v1, v2, ..." into an ae_matrix (its size is checked against the moving dofs later). */
+static int set_matrix(const key_def *k, const char *value, ae_matrix *out, const char *source,
+                      int line, ae_error *err) {
+  char full[160], buf[MAX_LINE];
+  snprintf(full, sizeof full, "%s.%s", k->section, k->key);
+  snprintf(buf, sizeof buf, "%s", value);
+  ae_matrix mat = {0};
+  for (char *item = buf;;) {
+    char *comma = strchr(item, ',');
+    if (comma) *comma = '\0';
+    char *t = trim(item);
+    double d;
+    if (mat.n == AE_MAX_DOFS * AE_MAX_DOFS)
+      return ae_error_set(err, AE_ERR_INPUT, source, line, full,
+                          "more than %d values: a matrix over at most %d dofs",
+                          AE_MAX_DOFS * AE_MAX_DOFS, AE_MAX_DOFS);
+    if (parse_double(t, &d))
+      return ae_error_set(err, AE_ERR_INPUT, source, line, full,
+                          "value %zu '%s' is not a finite number (expected the matrix row by "
+                          "row, comma-separated)", mat.n + 1, t);
+    mat.v[mat.n++] = d;
+    if (!comma) break;
+    item = comma + 1;
+  }
+  *out = mat;
+  return AE_OK;
+}
+
+/* Parse value for key k into target (a field of ae_params, an alternative's slot, or a
+ * scratch value for a model key). */
+static int parse_into(const key_def *k, const char *value, void *target, const char *source,
+                      int line, ae_error *err) {
   char full[160];
   snprintf(full, sizeof full, "%s.%s", k->section, k->key);
-  char *base = (char *)&s->p;
   switch (k->kind) {
   case KK_NUM:
   case KK_DEG: {
@@ -592,10 +718,7 @@ static int set_value(ae_scenario *s, alt_values *alt, const key_def *k, const ch
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
                           "%s must be a chord fraction within [0, 1], got %s", k->key, value);
     if (k->kind == KK_DEG) d *= DEG;
-    if (is_alt(k))
-      *alt_slot(alt, k->key) = d;
-    else
-      memcpy(base + k->offset, &d, sizeof d);
+    memcpy(target, &d, sizeof d);
     return AE_OK;
   }
   case KK_INT: {
@@ -605,13 +728,13 @@ static int set_value(ae_scenario *s, alt_values *alt, const key_def *k, const ch
     if (end == value || *end || errno == ERANGE || l <= 0)
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
                           "'%s' is not a positive integer", value);
-    memcpy(base + k->offset, &l, sizeof l);
+    memcpy(target, &l, sizeof l);
     return AE_OK;
   }
   case KK_CHOICE: {
     for (int i = 0; k->choices[i]; i++)
       if (!strcmp(value, k->choices[i])) {
-        memcpy(base + k->offset, &i, sizeof i); /* every choice field is an int-sized enum */
+        memcpy(target, &i, sizeof i); /* every choice field is an int-sized enum */
         return AE_OK;
       }
     char list[256] = "";
@@ -626,15 +749,51 @@ static int set_value(ae_scenario *s, alt_values *alt, const key_def *k, const ch
     if (strlen(value) >= k->path_size)
       return ae_error_set(err, AE_ERR_INPUT, source, line, full, "path longer than %zu bytes",
                           k->path_size - 1);
-    snprintf(base + k->offset, k->path_size, "%s", value);
+    snprintf(target, k->path_size, "%s", value);
     return AE_OK;
   case KK_LIST:
-    return set_list(k, value, (ae_list *)(void *)(base + k->offset), source, line, err);
+    return set_list(k, value, target, source, line, err);
+  case KK_MATRIX:
+    return set_matrix(k, value, target, source, line, err);
+  case KK_DOFS:
+    return set_dofs(k, value, target, source, line, err);
   }
   return AE_ERR_INPUT;
 }
 
-_Static_assert(sizeof(ae_dofs) == sizeof(int) && sizeof(ae_method) == sizeof(int) &&
+static int set_value(ae_scenario *s, alt_values *alt, const key_def *k, const char *value,
+                     const char *source, int line, ae_error *err) {
+  void *target = is_alt(k) ? (void *)alt_slot(alt, k->key) : (char *)&s->p + k->offset;
+  return parse_into(k, value, target, source, line, err);
+}
+
+/* A model key's value into its slot, through the same parser and checks. */
+static int set_model_value(const ae_key_spec *spec, const char *value, ae_key_value *slot,
+                           const char *source, int line, ae_error *err) {
+  key_def k = {"aero", spec->key, (key_kind)spec->kind, 0, spec->def, spec->units,
+               spec->meaning, spec->flags, spec->choices, 0};
+  union {
+    double d;
+    long l;
+    int i;
+    ae_list list;
+  } u;
+  memset(&u, 0, sizeof u);
+  if (spec->kind == AE_KEY_PATH || spec->kind == AE_KEY_MATRIX)
+    return ae_error_set(err, AE_ERR_INPUT, source, line, spec->key,
+                        "internal: model keys cannot be paths or matrices");
+  int rc = parse_into(&k, value, &u, source, line, err);
+  if (rc) return rc;
+  switch (spec->kind) {
+  case AE_KEY_INT: slot->integer = u.l; break;
+  case AE_KEY_CHOICE: slot->integer = u.i; break;
+  case AE_KEY_LIST: slot->list = u.list; break;
+  default: slot->num = u.d; break;
+  }
+  return AE_OK;
+}
+
+_Static_assert(sizeof(ae_method) == sizeof(int) &&
                    sizeof(ae_interp) == sizeof(int) && sizeof(ae_gust_type) == sizeof(int) &&
                    sizeof(ae_gust_spectrum) == sizeof(int),
                "choice keys are stored as int");
@@ -651,8 +810,61 @@ static int apply_defaults_and_entries(ae_scenario *s, alt_values *alt, ae_error 
     }
   for (size_t i = 0; i < s->n_entries; i++) {
     const entry *e = &s->entries[i];
+    if (is_aero_key(e->section, e->key)) continue; /* resolve_aero_keys */
     int rc = set_value(s, alt, find_key(e->section, e->key), e->value, e->source, e->line, err);
     if (rc) return rc;
+  }
+  return AE_OK;
+}
+
+static int require(const ae_scenario *s, ae_error *err, const char *section, const char *key,
+                   const char *why);
+
+/* The chosen aerodynamic model's own keys: defaults, then the scenario's values; a key of
+ * another model is refused; then the model's checks across its keys. */
+static int resolve_aero_keys(ae_scenario *s, ae_error *err) {
+  ae_params *p = &s->p;
+  const ae_aero_model *am = ae_aero_find(p->aero_model);
+  if (!am) {
+    char known[256];
+    ae_aero_model_list(known, sizeof known);
+    return key_error(s, err, "aero", "model", "unknown aerodynamic model '%s' (known: %s)",
+                     p->aero_model, known);
+  }
+  if (am->nkeys > AE_MODEL_KEYS_MAX)
+    return ae_error_set(err, AE_ERR_INPUT, s->path, 0, "aero.model",
+                        "internal: model %s declares %zu keys, at most %d", am->name,
+                        am->nkeys, AE_MODEL_KEYS_MAX);
+  p->n_aero_keys = am->nkeys;
+  memset(p->aero_keys, 0, sizeof p->aero_keys);
+  for (size_t j = 0; j < am->nkeys; j++)
+    if (am->keys[j].def) {
+      int rc = set_model_value(&am->keys[j], am->keys[j].def, &p->aero_keys[j], "(default)", 0, err);
+      if (rc) return rc;
+    }
+  for (size_t i = 0; i < s->n_entries; i++) {
+    const entry *e = &s->entries[i];
+    if (!is_aero_key(e->section, e->key)) continue;
+    size_t j = 0;
+    for (; j < am->nkeys && strcmp(am->keys[j].key, e->key); j++) {}
+    if (j == am->nkeys) {
+      const ae_aero_model *owner = NULL;
+      find_aero_key(e->key, &owner, NULL);
+      return key_error(s, err, "aero", e->key, "key '%s' applies to model = %s only (model is %s)",
+                       e->key, owner->name, am->name);
+    }
+    int rc = set_model_value(&am->keys[j], e->value, &p->aero_keys[j], e->source, e->line, err);
+    if (rc) return rc;
+    p->aero_keys[j].given = 1;
+  }
+  for (size_t j = 0; j < am->nkeys; j++)
+    if (!am->keys[j].def && !p->aero_keys[j].given)
+      return require(s, err, "aero", am->keys[j].key, am->keys[j].meaning);
+  if (am->check_keys) {
+    ae_error e;
+    ae_error_clear(&e);
+    if (am->check_keys(p, p->aero_keys, &e))
+      return key_error(s, err, "aero", e.key[0] ? e.key : "model", "%s", e.msg);
   }
   return AE_OK;
 }
@@ -669,6 +881,16 @@ static int exclusive(const ae_scenario *s, ae_error *err, const char *section, c
   if (given(s, section, a) && given(s, section, b))
     return key_error(s, err, section, b, "give either %s or %s in [%s], not both", a, b,
                      section);
+  return AE_OK;
+}
+
+/* A full matrix replaces the [structure] keys listed. */
+static int exclusive_with(const ae_scenario *s, ae_error *err, const char *matrix,
+                          const char *const *keys) {
+  for (; *keys; keys++)
+    if (given(s, "structure", *keys))
+      return key_error(s, err, "structure", *keys, "structure.%s gives this part of the "
+                       "structure: remove %s (or the matrix)", matrix, *keys);
   return AE_OK;
 }
 
@@ -699,18 +921,140 @@ static int resolve_structure(ae_scenario *s, const alt_values *alt, ae_error *er
   if ((rc = exclusive(s, err, S, "c_x", "zeta_x")) ||
       (rc = exclusive(s, err, S, "c_theta", "zeta_theta")))
     return rc;
-  int heave = p->dofs != AE_DOFS_PITCH, pitch = p->dofs != AE_DOFS_HEAVE;
-  if (!lecture) {
+  int heave = ae_params_dof_moving(p, AE_DOF_HEAVE), pitch = ae_params_dof_moving(p, AE_DOF_PITCH);
+  int sway = ae_params_dof_moving(p, AE_DOF_SWAY);
+  int full_m = given(s, S, "mass_matrix"), full_c = given(s, S, "damping_matrix");
+  int full_k = given(s, S, "stiffness_matrix");
+  if (full_m && (rc = exclusive_with(s, err, "mass_matrix", (const char *[]){"J", "x_cg",
+                                     "static_unbalance", NULL})))
+    return rc;
+  if (full_c && (rc = exclusive_with(s, err, "damping_matrix", (const char *[]){"c_x",
+                                     "c_theta", "c_y", "zeta_x", "zeta_theta", "zeta_y", "c", NULL})))
+    return rc;
+  if (full_k && (rc = exclusive_with(s, err, "stiffness_matrix", (const char *[]){"k_x",
+                                     "k_theta", "k_y", "k", "l", NULL})))
+    return rc;
+  if (!lecture && !full_k) {
     if (heave && (rc = require(s, err, S, "k_x", "the heave stiffness (N/m/m), or k and l")))
       return rc;
     if (pitch && (rc = require(s, err, S, "k_theta", "the pitch stiffness (N*m/rad/m), or k and l")))
       return rc;
   }
-  if (pitch && (rc = require(s, err, S, "J", "the pitch inertia about the elastic axis (kg*m^2/m)")))
+  if (sway && !full_k && (rc = require(s, err, S, "k_y", "the sway stiffness (N/m/m)")))
+    return rc;
+  if (!sway) {
+    static const char *const sway_keys[] = {"k_y", "c_y", "zeta_y", NULL};
+    for (const char *const *k = sway_keys; *k; k++)
+      if (given(s, S, *k))
+        return key_error(s, err, S, *k, "sway does not move: add sway to structure.dofs or "
+                         "remove %s", *k);
+  }
+  if ((rc = exclusive(s, err, S, "c_y", "zeta_y"))) return rc;
+  if (pitch && !full_m &&
+      (rc = require(s, err, S, "J", "the pitch inertia about the elastic axis (kg*m^2/m)")))
     return rc;
   if (!pitch && !given(s, S, "J")) p->J = p->m * p->chord * p->chord / 12.0; /* unused */
   if (given(s, S, "zeta_x")) p->c_x = 2.0 * alt->zeta_x * sqrt(p->k_x * p->m);
   if (given(s, S, "zeta_theta")) p->c_theta = 2.0 * alt->zeta_theta * sqrt(p->k_theta * p->J);
+  if (given(s, S, "zeta_y")) p->c_y = 2.0 * alt->zeta_y * sqrt(p->k_y * p->m);
+  return AE_OK;
+}
+
+/* The matrices the model uses (ae_params.mass, damping, stiffness over the dof kinds): from
+ * the per-dof keys — with the centre of mass a distance x_cg aft of the elastic axis a
+ * nose-up θ lowers it by x_cg θ, so M = [[m, −m x_cg, 0], [−m x_cg, J, 0], [0, 0, m]]
+ * (Bisplinghoff, Ashley & Halfman 1955 §1-3, in aesim's frame; the along-wind motion of the
+ * centre of mass is second order in θ) — or, for the moving dofs, from the full matrices
+ * given. */
+static void build_matrices(ae_params *p) {
+  memset(p->mass, 0, sizeof p->mass);
+  memset(p->damping, 0, sizeof p->damping);
+  memset(p->stiffness, 0, sizeof p->stiffness);
+  enum { H = AE_DOF_HEAVE, P = AE_DOF_PITCH, Y = AE_DOF_SWAY };
+  p->mass[H][H] = p->m;
+  p->mass[H][P] = p->mass[P][H] = -p->m * p->x_cg;
+  p->mass[P][P] = p->J;
+  p->mass[Y][Y] = p->m;
+  p->damping[H][H] = p->c_x;
+  p->damping[P][P] = p->c_theta;
+  p->damping[Y][Y] = p->c_y;
+  p->stiffness[H][H] = p->k_x;
+  p->stiffness[P][P] = p->k_theta;
+  p->stiffness[Y][Y] = p->k_y;
+  int kinds[AE_MAX_DOFS];
+  size_t n = 0;
+  for (int k = 0; k < AE_MAX_DOFS; k++)
+    if (ae_params_dof_moving(p, (ae_dof_kind)k)) kinds[n++] = k;
+  const ae_matrix *given[3] = {&p->mass_matrix, &p->damping_matrix, &p->stiffness_matrix};
+  double (*dest[3])[AE_MAX_DOFS] = {p->mass, p->damping, p->stiffness};
+  for (int g = 0; g < 3; g++) {
+    if (given[g]->n != n * n) continue; /* not given (or refused by check_matrices) */
+    for (size_t i = 0; i < n; i++)
+      for (size_t j = 0; j < n; j++) dest[g][kinds[i]][kinds[j]] = given[g]->v[i * n + j];
+  }
+  /* The per-dof fields that the rest of aesim reports (dimensionless numbers, mode energy
+   * fractions) follow the matrices. */
+  p->m = ae_params_dof_moving(p, AE_DOF_HEAVE) || !ae_params_dof_moving(p, AE_DOF_SWAY)
+             ? p->mass[H][H] : p->mass[Y][Y];
+  if (ae_params_dof_moving(p, AE_DOF_PITCH)) p->J = p->mass[P][P];
+  if (p->m > 0 && ae_params_dof_moving(p, AE_DOF_HEAVE) && ae_params_dof_moving(p, AE_DOF_PITCH))
+    p->x_cg = -p->mass[H][P] / p->m;
+  p->k_x = p->stiffness[H][H];
+  p->k_theta = p->stiffness[P][P];
+  p->k_y = p->stiffness[Y][Y];
+  p->c_x = p->damping[H][H];
+  p->c_theta = p->damping[P][P];
+  p->c_y = p->damping[Y][Y];
+}
+
+/* A given matrix: n² values for n moving dofs, symmetric (to 1e-12 of its largest entry),
+ * and for the mass matrix positive definite (Cholesky). */
+static int check_matrix(const ae_scenario *s, ae_error *err, const char *key,
+                        const ae_matrix *a, size_t n, int positive_definite) {
+  if (a->n != n * n)
+    return key_error(s, err, "structure", key, "%zu values: expected %zu (a %zux%zu matrix over "
+                     "the moving dofs, in the order heave, pitch, sway, row by row)", a->n,
+                     n * n, n, n);
+  double big = 0;
+  for (size_t i = 0; i < n * n; i++) big = fmax(big, fabs(a->v[i]));
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = i + 1; j < n; j++)
+      if (fabs(a->v[i * n + j] - a->v[j * n + i]) > 1e-12 * big)
+        return key_error(s, err, "structure", key, "not symmetric: entry (%zu,%zu) = %g but "
+                         "(%zu,%zu) = %g", i + 1, j + 1, a->v[i * n + j], j + 1, i + 1,
+                         a->v[j * n + i]);
+  if (!positive_definite) return AE_OK;
+  double L[AE_MAX_DOFS][AE_MAX_DOFS] = {{0}};
+  for (size_t j = 0; j < n; j++) {
+    double d = a->v[j * n + j];
+    for (size_t k = 0; k < j; k++) d -= L[j][k] * L[j][k];
+    if (!(d > 0))
+      return key_error(s, err, "structure", key, "not positive definite (Cholesky pivot %zu = "
+                       "%g <= 0): a mass matrix must have positive kinetic energy for every "
+                       "motion", j + 1, d);
+    L[j][j] = sqrt(d);
+    for (size_t i = j + 1; i < n; i++) {
+      double v = a->v[i * n + j];
+      for (size_t k = 0; k < j; k++) v -= L[i][k] * L[j][k];
+      L[i][j] = v / L[j][j];
+    }
+  }
+  return AE_OK;
+}
+
+static int check_matrices(const ae_scenario *s, ae_error *err) {
+  const ae_params *p = &s->p;
+  size_t n = 0;
+  for (int k = 0; k < AE_MAX_DOFS; k++) n += (size_t)ae_params_dof_moving(p, (ae_dof_kind)k);
+  int rc = AE_OK;
+  if (p->mass_matrix.n && (rc = check_matrix(s, err, "mass_matrix", &p->mass_matrix, n, 1)))
+    return rc;
+  if (p->damping_matrix.n &&
+      (rc = check_matrix(s, err, "damping_matrix", &p->damping_matrix, n, 0)))
+    return rc;
+  if (p->stiffness_matrix.n &&
+      (rc = check_matrix(s, err, "stiffness_matrix", &p->stiffness_matrix, n, 0)))
+    return rc;
   return AE_OK;
 }
 
@@ -792,26 +1136,6 @@ static int resolve_typical_section(ae_scenario *s, ae_error *err) {
   p->c_x = 2 * p->ts_zeta_h * sqrt(p->k_x * p->m);
   p->U = p->ts_U_star * b * wa;
   if (!given(s, "polar", "model")) p->polar_model = AE_POLAR_LINEAR;
-  return AE_OK;
-}
-
-/* [aero] keys of model = unsteady: only with that model, and one exponent per coefficient. */
-static int resolve_unsteady(ae_scenario *s, ae_error *err) {
-  static const char *const pairs[2][2] = {{"wagner_A", "wagner_b"}, {"kussner_A", "kussner_b"}};
-  const ae_list *lists[2][2] = {{&s->p.wagner_A, &s->p.wagner_b},
-                                {&s->p.kussner_A, &s->p.kussner_b}};
-  int unsteady = !strcmp(s->p.aero_model, "unsteady");
-  for (int i = 0; i < 2; i++) {
-    for (int j = 0; j < 2; j++)
-      if (!unsteady && given(s, "aero", pairs[i][j]))
-        return key_error(s, err, "aero", pairs[i][j],
-                         "key '%s' applies to model = unsteady only (model is %s)",
-                         pairs[i][j], s->p.aero_model);
-    if (lists[i][0]->n != lists[i][1]->n)
-      return key_error(s, err, "aero", given(s, "aero", pairs[i][1]) ? pairs[i][1] : pairs[i][0],
-                       "%s has %zu values and %s %zu: expected one exponent per coefficient",
-                       pairs[i][0], lists[i][0]->n, pairs[i][1], lists[i][1]->n);
-  }
   return AE_OK;
 }
 
@@ -944,14 +1268,10 @@ static int resolve(ae_scenario *s, ae_error *err) {
     if ((rc = resolve_structure(s, &alt, err))) return rc;
     if ((rc = require(s, err, "flow", "U", "the mean wind speed (m/s)"))) return rc;
   }
+  if ((rc = check_matrices(s, err))) return rc;
+  build_matrices(&s->p);
   if ((rc = resolve_polar(s, err))) return rc;
-  if (!ae_aero_find(s->p.aero_model)) {
-    char known[256];
-    ae_aero_model_list(known, sizeof known);
-    return key_error(s, err, "aero", "model", "unknown aerodynamic model '%s' (known: %s)",
-                     s->p.aero_model, known);
-  }
-  if ((rc = resolve_unsteady(s, err)) || (rc = resolve_gust(s, err))) return rc;
+  if ((rc = resolve_aero_keys(s, err)) || (rc = resolve_gust(s, err))) return rc;
   if ((rc = require(s, err, "run", "t_end", "the simulated time (s)"))) return rc;
   if (!given(s, "run", "output_interval")) s->p.output_interval = s->p.t_end / 2000.0;
   if (!given(s, "output", "path")) snprintf(s->p.output_path, sizeof s->p.output_path, "%s.h5", s->name);
@@ -963,20 +1283,27 @@ int ae_scenario_check(const ae_scenario *s, ae_error *err) {
   const ae_params *p = &s->p;
   if (!(p->m > 0)) return key_error(s, err, "structure", "m", "mass must be > 0 kg/m");
   if (!(p->J > 0)) return key_error(s, err, "structure", "J", "inertia must be > 0 kg*m^2/m");
+  if (!p->moving_dofs)
+    return key_error(s, err, "structure", "dofs", "no dof moves: list at least one of heave, "
+                     "pitch, sway");
   if (!(p->chord > 0)) return key_error(s, err, "geometry", "chord", "chord must be > 0 m");
-  if (p->k_x < 0 || p->k_theta < 0)
-    return key_error(s, err, "structure", p->k_x < 0 ? "k_x" : "k_theta", "stiffness must be >= 0");
-  /* The mass matrix [[m, −m x_cg], [−m x_cg, J]] must be positive definite. */
-  if (p->dofs == AE_DOFS_BOTH && !(p->J - p->m * p->x_cg * p->x_cg > 0))
+  if (p->k_x < 0 || p->k_theta < 0 || p->k_y < 0)
+    return key_error(s, err, "structure", p->k_x < 0 ? "k_x" : p->k_theta < 0 ? "k_theta" : "k_y",
+                     "stiffness must be >= 0");
+  /* The mass matrix [[m, −m x_cg], [−m x_cg, J]] must be positive definite (a full
+   * mass_matrix is checked by Cholesky when read). */
+  if (!p->mass_matrix.n && ae_params_dof_moving(p, AE_DOF_HEAVE) &&
+      ae_params_dof_moving(p, AE_DOF_PITCH) && !(p->J - p->m * p->x_cg * p->x_cg > 0))
     return key_error(s, err, "structure", "x_cg",
                      "J = %g must exceed m*x_cg^2 = %g (the mass matrix must be positive definite)",
                      p->J, p->m * p->x_cg * p->x_cg);
-  if (p->dofs == AE_DOFS_HEAVE && (p->theta0 != 0 || p->thetadot0 != 0))
-    return key_error(s, err, "initial", p->theta0 != 0 ? "theta_deg" : "thetadot_deg_s",
-                     "dofs = heave locks the pitch: its initial value must be 0");
-  if (p->dofs == AE_DOFS_PITCH && (p->x0 != 0 || p->xdot0 != 0))
-    return key_error(s, err, "initial", p->x0 != 0 ? "x" : "xdot",
-                     "dofs = pitch locks the heave: its initial value must be 0");
+  /* A locked dof stays at 0. */
+  static const char *const q_keys[AE_MAX_DOFS] = {"x", "theta_deg", "y"};
+  static const char *const qdot_keys[AE_MAX_DOFS] = {"xdot", "thetadot_deg_s", "ydot"};
+  for (int k = 0; k < AE_MAX_DOFS; k++)
+    if (!ae_params_dof_moving(p, (ae_dof_kind)k) && (p->q0[k] != 0 || p->qdot0[k] != 0))
+      return key_error(s, err, "initial", p->q0[k] != 0 ? q_keys[k] : qdot_keys[k],
+                       "structure.dofs locks the %s: its initial value must be 0", dof_names[k]);
   if (p->output_interval > p->t_end)
     return key_error(s, err, "run", "output_interval", "output_interval %g s exceeds t_end %g s",
                      p->output_interval, p->t_end);
@@ -994,6 +1321,10 @@ void ae_scenario_name_from_path(const char *path, char *buf, size_t size) {
   size_t n = strlen(base);
   if (n > 4 && !strcmp(base + n - 4, ".ini")) n -= 4;
   snprintf(buf, size, "%.*s", (int)n, base);
+}
+
+int ae_params_dof_moving(const ae_params *p, ae_dof_kind kind) {
+  return (unsigned)kind < AE_MAX_DOFS && (p->moving_dofs & AE_DOF_BIT(kind)) != 0;
 }
 
 const char *ae_params_speed_units(const ae_params *p) {
@@ -1074,7 +1405,6 @@ int ae_scenario_load(const char *path, const char *const *overrides, size_t n_ov
 }
 
 const ae_params *ae_scenario_params(const ae_scenario *s) { return &s->p; }
-ae_params *ae_scenario_params_mut(ae_scenario *s) { return &s->p; }
 const char *ae_scenario_name(const ae_scenario *s) { return s->name; }
 const char *ae_scenario_path(const ae_scenario *s) { return s->path; }
 const char *ae_scenario_text(const ae_scenario *s) { return s->text ? s->text : ""; }

@@ -365,11 +365,11 @@ static void test_keys(void) {
   ae_scenario *s = NULL;
   ae_error err;
   CHECK(parse("[aero]\nmodel = unsteady\nwagner_A = 0.3, 0.7\nwagner_b = 0.14, 0.53\n", &s, &err) == 0 &&
-            ae_scenario_params(s)->wagner_A.n == 2 && ae_scenario_params(s)->wagner_b.v[1] == 0.53,
+            ae_scenario_params(s)->aero_keys[0].list.n == 2 && ae_scenario_params(s)->aero_keys[1].list.v[1] == 0.53,
         "OpenFAST-style Wagner coefficients A = 0.3, 0.7; b = 0.14, 0.53 are accepted");
   ae_scenario_free(s);
-  CHECK(parse("[aero]\nmodel = unsteady\n", &s, &err) == 0 && ae_scenario_params(s)->wagner_A.n == 2 &&
-            ae_scenario_params(s)->wagner_A.v[0] == 0.165 && ae_scenario_params(s)->kussner_b.v[1] == 1.0,
+  CHECK(parse("[aero]\nmodel = unsteady\n", &s, &err) == 0 && ae_scenario_params(s)->aero_keys[0].list.n == 2 &&
+            ae_scenario_params(s)->aero_keys[0].list.v[0] == 0.165 && ae_scenario_params(s)->aero_keys[3].list.v[1] == 1.0,
         "defaults: R.T. Jones Wagner and Sears-Sparks Kussner coefficients");
   ae_scenario_free(s);
 }

@@ -640,8 +640,8 @@ static void test_shipped_scenarios(void) {
     CHECK(rc == 0, what);
     if (!rc && cases[i].decays) {
       snprintf(what, sizeof what, "scenarios/%s.ini: below flutter, |theta| decays (%.3g -> %.3g rad)",
-               cases[i].name, ae_scenario_params(s)->theta0, fabs(res.y_final[ITH]));
-      CHECK(fabs(res.y_final[ITH]) < 0.5 * ae_scenario_params(s)->theta0, what);
+               cases[i].name, ae_scenario_params(s)->q0[AE_DOF_PITCH], fabs(res.y_final[ITH]));
+      CHECK(fabs(res.y_final[ITH]) < 0.5 * ae_scenario_params(s)->q0[AE_DOF_PITCH], what);
     }
     if (!rc && cases[i].moves) {
       snprintf(what, sizeof what, "scenarios/%s.ini: the gust moves the section (peak |x| %.3g m)",

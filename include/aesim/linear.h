@@ -42,10 +42,11 @@ AE_API int ae_linear_eigen(const double *A, size_t n, double complex *lambda, do
 typedef struct ae_linear_point {
   double U;                 /* m/s */
   int equilibrium_found;    /* 0: no equilibrium (eigenvalues are NaN) */
-  double y_eq[64];          /* the equilibrium state (full state vector) */
-  size_t n;                 /* active states */
-  double complex lambda[64];
-  double complex V[64 * 64]; /* right eigenvectors, column k for lambda[k], row-major n×n */
+  double y_eq[AE_MAX_STATES]; /* the equilibrium state (full state vector) */
+  size_t n;                   /* active states */
+  double complex lambda[AE_MAX_STATES];
+  double complex V[AE_MAX_STATES * AE_MAX_STATES]; /* right eigenvectors, column k for
+                                                      lambda[k], row-major n×n */
 } ae_linear_point;
 
 /* Equilibrium by continuation from y_guess (may be NULL: the zero state), Jacobian, eigen. */
@@ -57,10 +58,14 @@ typedef enum ae_critical_type {
   AE_CRIT_DIVERGENCE = 1,          /* real eigenvalue through 0 (static, pitch or heave) */
   AE_CRIT_GALLOPING = 2,           /* heave-dominated complex pair (Glauert–Den Hartog) */
   AE_CRIT_TORSIONAL_GALLOPING = 3, /* pitch-dominated complex pair, single-dof pitch */
-  AE_CRIT_POLAR_LIMIT = 4          /* the equilibrium's α reaches the end of a refusing polar
+  AE_CRIT_POLAR_LIMIT = 4,         /* the equilibrium's α reaches the end of a refusing polar
                                       table: beyond it the model is not defined (no
                                       eigenvalue crosses; a limit of the data, not physics) */
+  AE_CRIT_ALONG_WIND = 5           /* sway-dominated complex pair (along-wind instability) */
 } ae_critical_type;
+
+/* Critical speeds one linear sweep reports at most. */
+#define AE_MAX_CRITICAL 64
 
 AE_API const char *ae_critical_type_name(ae_critical_type t);
 
@@ -71,7 +76,9 @@ typedef struct ae_critical {
   size_t mode;           /* tracked mode index */
   double amplitude_ratio; /* |x|/(|θ|·b) of the mode, b the semichord (0 for pure heave: inf) */
   double phase_deg;      /* phase of x relative to θ, degrees in (−180, 180] */
-  double heave_fraction; /* m|x|² / (m|x|² + J|θ|²) of the mode */
+  double heave_fraction; /* m|x|² / (m|x|² + J|θ|² + m|y|²) of the mode */
+  double dof_fraction[AE_MAX_DOFS]; /* each dof's share M_ii|q_i|²/Σ of the modal energy, by
+                                       ae_dof_kind */
   int direction;         /* +1: becomes unstable with increasing U, −1: restabilises */
   int fold;              /* 1: the end of the equilibrium branch (imperfect divergence with a
                             mean incidence or C_L0: the equilibrium jumps or disappears there) */
@@ -94,6 +101,9 @@ AE_API double complex ae_linear_sweep_eigenvalue(const ae_linear_sweep *s, size_
 /* Heave and pitch components of tracked mode k's eigenvector at speed i. */
 AE_API void ae_linear_sweep_shape(const ae_linear_sweep *s, size_t i, size_t k, double complex *x,
                                   double complex *theta);
+/* The component of a dof kind (0 when the model does not carry it or it is locked). */
+AE_API double complex ae_linear_sweep_dof_shape(const ae_linear_sweep *s, size_t i, size_t k,
+                                                ae_dof_kind kind);
 AE_API const char *ae_linear_sweep_mode_label(const ae_linear_sweep *s, size_t k);
 AE_API double ae_linear_sweep_equilibrium_theta(const ae_linear_sweep *s, size_t i);
 AE_API size_t ae_linear_sweep_ncritical(const ae_linear_sweep *s);

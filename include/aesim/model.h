@@ -1,19 +1,24 @@
-/* aesim — the model: one state vector, one right-hand side f(t, y).
+/* aesim — the model: one state vector, one right-hand side f(t, y), and a description
+ * of its own layout that every consumer reads instead of assuming one.
  *
- * State layout (ae_model_state_name gives names and units):
- *   y[0] x        heave, m (positive along positive lift)
- *   y[1] theta    pitch, rad (nose-up)
- *   y[2] xdot     m/s
- *   y[3] thetadot rad/s
- *   y[4 ...]      the aerodynamic model's augmented states (none for quasi-steady)
- *   last two      diagnostic integrals: work done by the aerodynamic forces and energy
- *                 dissipated by structural damping (J/m); they do not feed back and are left
- *                 out of the linearisation (ae_model_ndynamic() excludes them).
+ * The dof table (ae_model_dof) lists the structural degrees of freedom the model carries:
+ * heave x and pitch θ always (a locked one stays at 0 and is inactive), sway y when it
+ * moves. The state table (ae_model_state) lists every state with its name, units, owner and
+ * whether it moves. The layout is
+ *   y[0 .. n−1]      the dofs' displacements q, in dof-table order (x, θ[, y])
+ *   y[n .. 2n−1]     their rates q̇
+ *   then             the aerodynamic model's augmented states (none for quasi-steady)
+ *   last two         diagnostic integrals: work done by the aerodynamic forces and energy
+ *                    dissipated by structural damping (J/m); they do not feed back and are
+ *                    left out of the linearisation (ae_model_ndynamic() excludes them)
+ * but consumers look indices up (ae_dof.q, ae_dof.qdot, ae_model_state) rather than
+ * assume it.
  *
- * Equations (DESIGN.md, seed 000 slides 16–20, in aesim's frame):
- *   M_s q̈ + C_s q̇ + K_s q + f_nl(q) = F_aero(t, q, q̇, z) − M_a q̈
- * with M_s = [[m, −m x_cg], [−m x_cg, J]], C_s, K_s diagonal, f_nl cubic + freeplay, and
- * M_a the aerodynamic model's apparent mass (zero for quasi-steady).
+ * Equations (docs/models.md), over the moving dofs:
+ *   M_s q̈ + C_s q̇ + K_s g(q) + k3∘q³ = F_aero(t, q, q̇, z) − M_a q̈
+ * with M_s, C_s, K_s the structural matrices (from per-dof keys or given in full), g the
+ * freeplay dead band per dof, k3 the cubic springs, and M_a the aerodynamic model's
+ * apparent mass (zero for quasi-steady).
  *
  * The RHS is the single source of truth: the integrator steps it, the linear analysis
  * differentiates it. A model is immutable after creation (ae_model_set_speed aside), so one
@@ -30,6 +35,43 @@
 
 typedef struct ae_model ae_model;
 
+/* The most states a model may have (structure, aerodynamic states, two diagnostics):
+ * ae_model_create refuses more, so the analyses can keep fixed-size work arrays. */
+#define AE_MAX_STATES 64
+
+/* One structural degree of freedom of the model. */
+typedef struct ae_dof {
+  ae_dof_kind kind;
+  const char *name;        /* state name of q: "x", "theta", "y" */
+  const char *long_name;   /* "heave", "pitch", "sway" */
+  const char *rate_name;   /* "xdot", ... */
+  const char *accel_name;  /* "xddot", ... (output channel) */
+  const char *units, *rate_units, *accel_units;
+  const char *load_name;   /* output channel of the aerodynamic load on it: F_x, M, F_y */
+  const char *load_units;
+  const char *load_description;
+  double scale;            /* size against which the amplitudes of different dofs compare,
+                              and the floor of perturbation steps: the semichord for
+                              displacements (m), 1 rad for pitch */
+  size_t q, qdot;          /* indices of q and q̇ in the state vector */
+  int moving;              /* 0: locked at 0 */
+} ae_dof;
+
+/* Who a state belongs to. */
+typedef enum ae_state_owner {
+  AE_STATE_STRUCTURE = 0, /* a dof's q or q̇ */
+  AE_STATE_AERO = 1,      /* an augmented state of the aerodynamic model */
+  AE_STATE_DIAGNOSTIC = 2 /* an energy integral (does not feed back) */
+} ae_state_owner;
+
+typedef struct ae_state_info {
+  const char *name, *units;
+  ae_state_owner owner;
+  int dof;     /* index in the dof table for structural states, else −1 */
+  int is_rate; /* 1 for a q̇ */
+  int active;  /* as ae_model_state_active */
+} ae_state_info;
+
 /* Build from resolved parameters and a polar the caller keeps alive (may be shared
  * between models: polars are immutable). */
 AE_API int ae_model_create(const ae_params *p, const ae_polar *polar, ae_model **out,
@@ -42,7 +84,18 @@ AE_API const ae_polar *ae_model_polar(const ae_model *m);
 /* Change the mean wind speed (for speed sweeps of one model). */
 AE_API void ae_model_set_speed(ae_model *m, double U);
 
+/* The dof table. */
+AE_API size_t ae_model_ndofs(const ae_model *m);
+AE_API const ae_dof *ae_model_dof(const ae_model *m, size_t i);
+/* Index in the dof table of the dof of that kind, or −1 when the model does not carry it. */
+AE_API int ae_model_dof_index(const ae_model *m, ae_dof_kind kind);
+/* The structural mass matrix over the dof table (row-major ndofs × ndofs), kg/m, kg·m/m,
+ * kg·m²/m. */
+AE_API void ae_model_mass_matrix(const ae_model *m, double *M);
+
+/* The state table. */
 AE_API size_t ae_model_nstates(const ae_model *m);
+AE_API const ae_state_info *ae_model_state(const ae_model *m, size_t i);
 AE_API size_t ae_model_ndynamic(const ae_model *m);
 AE_API const char *ae_model_state_name(const ae_model *m, size_t i);
 AE_API const char *ae_model_state_units(const ae_model *m, size_t i);

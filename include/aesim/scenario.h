@@ -25,8 +25,13 @@ typedef enum ae_polar_model {
   AE_POLAR_LINEAR = 1,
   AE_POLAR_PARKINSON_SMITH = 2
 } ae_polar_model;
-/* Which structural degrees of freedom move; a locked dof stays at its initial value 0. */
-typedef enum ae_dofs { AE_DOFS_BOTH = 0, AE_DOFS_HEAVE = 1, AE_DOFS_PITCH = 2 } ae_dofs;
+/* The rigid-body degrees of freedom of a section in the plane of the flow (the dof table,
+ * model.h, describes the ones a model carries). Heave x is positive along positive lift,
+ * pitch θ nose-up, sway y along the wind (downstream). */
+typedef enum ae_dof_kind { AE_DOF_HEAVE = 0, AE_DOF_PITCH = 1, AE_DOF_SWAY = 2 } ae_dof_kind;
+#define AE_MAX_DOFS 3
+/* Bit of a dof kind in ae_params.moving_dofs. */
+#define AE_DOF_BIT(kind) (1u << (kind))
 /* [gust] type and turbulence spectrum (gust.h). */
 typedef enum ae_gust_type {
   AE_GUST_NONE = 0,
@@ -44,6 +49,22 @@ typedef struct ae_list {
   double v[AE_LIST_MAX];
 } ae_list;
 
+/* A square matrix over the moving dofs (order heave, pitch, sway), row-major. */
+typedef struct ae_matrix {
+  size_t n; /* number of values given (n = dofs²) */
+  double v[AE_MAX_DOFS * AE_MAX_DOFS];
+} ae_matrix;
+
+/* The values of an aerodynamic model's own scenario keys (aero.h declares them), in the
+ * order of that model's key table: parsed and range-checked by the scenario layer. */
+#define AE_MODEL_KEYS_MAX 16
+typedef struct ae_key_value {
+  double num;   /* real keys (radians for _deg keys) */
+  long integer; /* integer keys; the choice index for choice keys */
+  ae_list list; /* list keys */
+  int given;    /* 1 if the scenario gave it (else the default) */
+} ae_key_value;
+
 /* Resolved physical parameters (SI, radians). Per unit span. */
 typedef struct ae_params {
   /* [structure] */
@@ -54,12 +75,20 @@ typedef struct ae_params {
   double c_x;      /* heave damping, N·s/m per m */
   double k_theta;  /* pitch stiffness, N·m/rad per m */
   double c_theta;  /* pitch damping, N·m·s/rad per m */
-  ae_dofs dofs;
-  /* [nonlinear] */
-  double k3_x;           /* cubic heave spring, N/m³ per m: force k3_x·x³ */
-  double k3_theta;       /* cubic pitch spring, N·m/rad³ per m: moment k3_theta·θ³ */
-  double freeplay_x;     /* half-width of the heave dead band, m */
-  double freeplay_theta; /* half-width of the pitch dead band, rad */
+  double k_y;      /* sway (along-wind) stiffness, N/m per m */
+  double c_y;      /* sway damping, N·s/m per m */
+  unsigned moving_dofs; /* AE_DOF_BIT of each moving dof */
+  /* Full matrices over the dof kinds (heave, pitch, sway), row-major, SI: resolved from the
+   * per-dof keys or from structure.mass_matrix / damping_matrix / stiffness_matrix (which
+   * give the block of the moving dofs). The model uses these, not the fields above. */
+  double mass[AE_MAX_DOFS][AE_MAX_DOFS];
+  double damping[AE_MAX_DOFS][AE_MAX_DOFS];
+  double stiffness[AE_MAX_DOFS][AE_MAX_DOFS];
+  ae_matrix mass_matrix, damping_matrix, stiffness_matrix; /* as given (n = 0: not given) */
+  /* [nonlinear], per dof kind: cubic spring k3·q³ (N/m³ or N·m/rad³, per m) and the
+   * half-width of a dead band in the linear spring (m or rad). */
+  double k3[AE_MAX_DOFS];
+  double freeplay[AE_MAX_DOFS];
   /* [geometry] */
   double chord;        /* c, m */
   double area;         /* S, reference area per unit span, m²/m */
@@ -72,9 +101,9 @@ typedef struct ae_params {
   ae_kinematics kinematics;
   /* [aero] */
   char aero_model[64]; /* name in the aerodynamic model registry, e.g. "quasi_steady" */
-  /* model = unsteady: Wagner φ(s) = 1 − Σ A_i e^{−b_i s} and Küssner ψ(s) = 1 − Σ A_j e^{−b_j s}
-   * (s = U t / b), lists of equal length per function (docs/models.md). */
-  ae_list wagner_A, wagner_b, kussner_A, kussner_b;
+  /* The model's own [aero] keys (declared by the model, aero.h), in its table's order. */
+  size_t n_aero_keys;
+  ae_key_value aero_keys[AE_MODEL_KEYS_MAX];
   /* [polar] */
   ae_polar_model polar_model;
   char polar_file[1024]; /* resolved path (relative to the scenario's directory) */
@@ -84,7 +113,7 @@ typedef struct ae_params {
   double lin_cl0, lin_cl_alpha, lin_cd0, lin_cd2, lin_cm0, lin_cm_alpha;
   double ps_A[4]; /* Parkinson–Smith A1, A3, A5, A7 */
   /* [initial] */
-  double x0, theta0, xdot0, thetadot0;
+  double q0[AE_MAX_DOFS], qdot0[AE_MAX_DOFS]; /* per dof kind: x, θ, y and their rates */
   /* [solver] */
   ae_method method;
   double rtol, atol, max_step;
@@ -142,9 +171,6 @@ AE_API int ae_scenario_parse(const char *name, const char *text, const char *bas
                              ae_scenario **out, ae_error *err);
 
 AE_API const ae_params *ae_scenario_params(const ae_scenario *s);
-/* Mutable access for programs that vary a parameter (sweeps); re-run checks with
- * ae_scenario_check() afterwards. */
-AE_API ae_params *ae_scenario_params_mut(ae_scenario *s);
 AE_API int ae_scenario_check(const ae_scenario *s, ae_error *err);
 AE_API const char *ae_scenario_name(const ae_scenario *s);
 /* The scenario name a path gives: its file name without the directory and a final ".ini"
@@ -153,6 +179,8 @@ AE_API void ae_scenario_name_from_path(const char *path, char *buf, size_t size)
 /* Name of the scenario's own speed unit: "U/(b*omega_alpha)" for a [typical_section]
  * scenario (speeds as U*), "m/s" otherwise. */
 AE_API const char *ae_params_speed_units(const ae_params *p);
+/* 1 if the dof moves. */
+AE_API int ae_params_dof_moving(const ae_params *p, ae_dof_kind kind);
 AE_API const char *ae_scenario_path(const ae_scenario *s);
 /* The scenario text as read, followed by the overrides as comment lines. */
 AE_API const char *ae_scenario_text(const ae_scenario *s);
@@ -167,6 +195,7 @@ typedef struct ae_key_doc {
   const char *units;
   const char *default_value; /* NULL: required (or see meaning) */
   const char *meaning;
+  const char *model; /* the aerodynamic model whose own key this is (section aero), or NULL */
 } ae_key_doc;
 AE_API size_t ae_scenario_key_count(void);
 /* Fill *doc for key i < ae_scenario_key_count(); returns AE_ERR_RANGE otherwise. */

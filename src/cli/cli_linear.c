@@ -283,7 +283,7 @@ static void print_critical(const ae_scenario *s, const ae_linear_sweep *sw, cons
   if (have_pk)
     printf("  Theodorsen p-k (exact C(k), thin airfoil): flutter U = %.8g %s, omega/omega_theta = %.6f\n",
            U_pk / p->speed_unit, p->nondimensional ? "(U*)" : "m/s", w_pk);
-  int heave = p->dofs != AE_DOFS_PITCH, pitch = p->dofs != AE_DOFS_HEAVE;
+  int heave = ae_params_dof_moving(p, AE_DOF_HEAVE), pitch = ae_params_dof_moving(p, AE_DOF_PITCH);
   printf("\ndimensionless numbers (B = chord = %g m):", p->chord);
   if (heave)
     printf(" f_x = %.5g Hz, M_rho = rho B^2/(2m) = %.5g, Scruton Sc_x = %.5g;", d->f_x,
@@ -390,7 +390,8 @@ int cli_linear(int argc, char **argv) {
   compute_dimensionless(p, polar, a.strouhal, &d);
   double U_pk = NAN, w_pk = NAN;
   int have_pk = 0;
-  if (p->polar_model == AE_POLAR_LINEAR && p->dofs == AE_DOFS_BOTH && p->k_x > 0) {
+  if (p->polar_model == AE_POLAR_LINEAR &&
+      p->moving_dofs == (AE_DOF_BIT(AE_DOF_HEAVE) | AE_DOF_BIT(AE_DOF_PITCH)) && p->k_x > 0) {
     ae_error pe;
     have_pk = pk_prediction(p, speeds[0], speeds[a.n - 1], &U_pk, &w_pk, &pe) == 0;
   }

@@ -131,12 +131,15 @@ int cli_keys(int argc, char **argv) {
         printf("[%s]\n", d.section);
       last = d.section;
     }
+    char meaning[1024];
+    snprintf(meaning, sizeof meaning, "%s%s%s%s", d.model ? "model = " : "", d.model ? d.model : "",
+             d.model ? ": " : "", d.meaning);
     if (markdown)
       printf("| `%s` | %s | %s | %s |\n", d.key, d.units, d.default_value ? d.default_value : "—",
-             d.meaning);
+             meaning);
     else
       printf("  %-20s %-14s default %-10s %s\n", d.key, d.units,
-             d.default_value ? d.default_value : "-", d.meaning);
+             d.default_value ? d.default_value : "-", meaning);
   }
   return EXIT_OK;
 }
