@@ -38,19 +38,20 @@ static size_t critical_mode(const ae_linear_point *pt) {
   return best;
 }
 
-/* y = y_eq + amplitude·Re(v e^{iφ})/|v|, the phase φ making the largest of θ, x/b real and
- * |v| that largest: the critical mode alone, of the given size. */
+/* y = y_eq + amplitude·Re(v e^{iφ})/|v|, the phase φ making the largest displacement
+ * component (lengths in semichords, θ in radians: ae_dof.scale) real and |v| that largest:
+ * the critical mode alone, of the given size. */
 static void mode_state(const ae_model *m, const ae_linear_point *pt, size_t k, double amplitude,
                        double *y) {
-  size_t N = ae_model_nstates(m), idx[64], n;
+  size_t N = ae_model_nstates(m), idx[AE_MAX_STATES], n;
   ae_linear_active_states(m, idx, &n);
-  double b = 0.5 * ae_model_params(m)->chord;
   memcpy(y, pt->y_eq, N * sizeof *y);
   double complex ref = 0;
   double big = 0;
   for (size_t j = 0; j < n; j++) {
-    if (idx[j] > 1) continue;
-    double complex v = pt->V[j * n + k] / (idx[j] == 0 ? b : 1.0);
+    const ae_state_info *si = ae_model_state(m, idx[j]);
+    if (si->owner != AE_STATE_STRUCTURE || si->is_rate) continue;
+    double complex v = pt->V[j * n + k] / ae_model_dof(m, (size_t)si->dof)->scale;
     if (cabs(v) > big) big = cabs(v), ref = v;
   }
   if (!(big > 0)) return;
@@ -59,10 +60,15 @@ static void mode_state(const ae_model *m, const ae_linear_point *pt, size_t k, d
 }
 
 /* The mode perturbation's size: the requested amplitude, but at least 1e3 times the
- * relative tolerance times the equilibrium's own size (max(|θ_eq|, |x_eq|/b)), so that the
- * solver's relative error on a deflected equilibrium does not swamp the perturbation. */
-static double perturbation_size(const compare_ctx *c, const ae_linear_point *pt) {
-  double q = fmax(fabs(pt->y_eq[1]), fabs(pt->y_eq[0]) / (0.5 * c->p->chord));
+ * relative tolerance times the equilibrium's own size (the largest |q_eq|/scale over the
+ * dofs), so that the solver's relative error on a deflected equilibrium does not swamp the
+ * perturbation. */
+static double perturbation_size(const compare_ctx *c, const ae_model *m, const ae_linear_point *pt) {
+  double q = 0;
+  for (size_t i = 0; i < ae_model_ndofs(m); i++) {
+    const ae_dof *d = ae_model_dof(m, i);
+    q = fmax(q, fabs(pt->y_eq[d->q]) / d->scale);
+  }
   return fmax(c->amplitude, 1e3 * c->p->rtol * q);
 }
 
@@ -113,7 +119,7 @@ static void run_speed(const compare_ctx *c, double speed, ae_compare_run *r, ae_
       row->linear_frequency_hz = lin_ok ? cimag(pt->lambda[k]) / (2 * M_PI) : NAN;
     }
     if (c->o->perturbation == AE_PERTURB_MODE && lin_ok)
-      mode_state(m, pt, k, perturbation_size(c, pt), y0);
+      mode_state(m, pt, k, perturbation_size(c, m, pt), y0);
     else rc = ae_model_initial_state(m, y0, &err);
   }
   ae_events_config cfg;
@@ -125,7 +131,7 @@ static void run_speed(const compare_ctx *c, double speed, ae_compare_run *r, ae_
    * amplitude, which biased σ by −1.2e-4 1/s on the galloping prism. Hence atol <= 1e-7
    * times the perturbation (θ in rad, x in m); the noise floor of the event layer follows. */
   if (c->o->perturbation == AE_PERTURB_MODE && lin_ok) {
-    so.atol = fmin(so.atol, 1e-7 * perturbation_size(c, pt) * fmin(1.0, 0.5 * c->p->chord));
+    so.atol = fmin(so.atol, 1e-7 * perturbation_size(c, m, pt) * fmin(1.0, 0.5 * c->p->chord));
     cfg.atol = so.atol;
   }
   ae_sim_stats st = {0};

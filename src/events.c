@@ -91,11 +91,13 @@ int ae_events_config_from_params(const ae_params *p, const ae_polar *polar,
 
 /* ---------------------------------------------------------------- state */
 
-/* Everything known about one dof (0 = x, 1 = θ). */
+/* Everything known about one dof (index in the model's dof table). */
 typedef struct dof_track {
   int active;
   const char *name;
-  double scale;      /* semichord for x, 1 rad for θ: compares the dofs' amplitudes */
+  size_t q, qdot;    /* its state indices */
+  int is_angle;      /* shown in degrees */
+  double scale;      /* ae_dof.scale (semichord for x, 1 rad for θ): compares amplitudes */
   double floor;      /* amplitude below which a half cycle is noise */
   double q0, q_eq;   /* initial and equilibrium value (q_eq NaN if none was found) */
   double ref0;       /* reference swing before any turning point */
@@ -125,14 +127,16 @@ struct ae_events {
   int has_inner;
   /* root functions: index → meaning */
   int n_roots;
-  int root_dof[2];   /* root index of each active dof's velocity (−1: none) */
+  int root_dof[AE_MAX_DOFS]; /* root index of each active dof's velocity (−1: none) */
   int root_theta, root_x, root_alo, root_ahi;
   size_t alpha_channel;
   double *outbuf;
   double *ydot;      /* RHS buffer (rest test of the root functions) */
   double semichord, U;
   double t_slow;     /* slowest uncoupled natural period of the moving dofs, s */
-  dof_track d[2];
+  size_t nd;         /* dofs in the model's table */
+  int pitch, heave;  /* their table indices (−1: none), for the theta_max and x_max limits */
+  dof_track d[AE_MAX_DOFS];
   ae_peak *peaks;
   size_t n_peaks, cap_peaks;
   ae_envelope *env;
@@ -228,20 +232,25 @@ static ae_envelope estimate(ae_events *ev, const dof_track *d, int dof, size_t e
 
 static void init_dof(ae_events *ev, int i, const double *y0, const double *y_eq, int eq_ok) {
   const ae_params *p = ae_model_params(ev->m);
+  const ae_dof *dof = ae_model_dof(ev->m, (size_t)i);
   dof_track *d = &ev->d[i];
-  d->active = ae_model_state_active(ev->m, (size_t)i);
-  d->name = i ? "theta" : "x";
-  d->scale = i ? 1.0 : ev->semichord;
+  d->active = dof->moving;
+  d->name = dof->name;
+  d->q = dof->q;
+  d->qdot = dof->qdot;
+  d->is_angle = dof->kind == AE_DOF_PITCH;
+  d->scale = dof->scale;
   d->floor = NOISE_ATOL * ev->c.atol;
-  d->q0 = y0[i];
-  d->q_eq = eq_ok ? y_eq[i] : NAN;
-  double k = i ? p->k_theta : p->k_x, mass = i ? p->J : p->m;
+  d->q0 = y0[d->q];
+  d->q_eq = eq_ok ? y_eq[d->q] : NAN;
+  /* The uncoupled natural frequency from the dof's own stiffness and mass. */
+  double k = p->stiffness[dof->kind][dof->kind], mass = p->mass[dof->kind][dof->kind];
   double omega = k > 0 ? sqrt(k / mass) : 2 * M_PI / p->t_end;
   if (d->active) ev->t_slow = fmax(ev->t_slow, 2 * M_PI / omega);
-  double dq = eq_ok ? fabs(y0[i] - y_eq[i]) : fabs(y0[i]);
-  d->ref0 = fmax(fmax(dq, fabs(y0[2 + i]) / omega), d->floor);
+  double dq = eq_ok ? fabs(y0[d->q] - y_eq[d->q]) : fabs(y0[d->q]);
+  d->ref0 = fmax(fmax(dq, fabs(y0[d->qdot]) / omega), d->floor);
   d->last_t = d->mid_t = d->calm_t = 0;
-  d->last_v = d->mid_v = y0[i];
+  d->last_v = d->mid_v = y0[d->q];
   d->ref = d->ref0;
 }
 
@@ -282,19 +291,24 @@ int ae_events_create(const ae_model *m, const ae_events_config *c, const double 
   memcpy(y_eq, y0, N * sizeof *y_eq);
   ae_error e;
   int eq_ok = ae_linear_equilibrium(m, y_eq, &e) == AE_OK;
-  for (int i = 0; i < 2; i++) init_dof(ev, i, y0, y_eq, eq_ok);
-  /* The dofs are coupled: a dof released at rest still moves by about the other's
-   * perturbation (x in semichords, θ in radians), so both share the larger reference. */
-  double r = fmax(ev->d[0].active ? ev->d[0].ref0 / ev->d[0].scale : 0,
-                  ev->d[1].active ? ev->d[1].ref0 / ev->d[1].scale : 0);
-  for (int i = 0; i < 2; i++) ev->d[i].ref = ev->d[i].ref0 = fmax(r * ev->d[i].scale, ev->d[i].floor);
+  ev->nd = ae_model_ndofs(m);
+  ev->pitch = ae_model_dof_index(m, AE_DOF_PITCH);
+  ev->heave = ae_model_dof_index(m, AE_DOF_HEAVE);
+  for (int i = 0; i < (int)ev->nd; i++) init_dof(ev, i, y0, y_eq, eq_ok);
+  /* The dofs are coupled: a dof released at rest still moves by about another's
+   * perturbation (lengths in semichords, θ in radians), so all share the largest. */
+  double r = 0;
+  for (size_t i = 0; i < ev->nd; i++)
+    if (ev->d[i].active) r = fmax(r, ev->d[i].ref0 / ev->d[i].scale);
+  for (size_t i = 0; i < ev->nd; i++)
+    ev->d[i].ref = ev->d[i].ref0 = fmax(r * ev->d[i].scale, ev->d[i].floor);
   /* Root functions: velocities of the moving dofs, then the limits. */
-  ev->root_dof[0] = ev->root_dof[1] = ev->root_theta = ev->root_x = ev->root_alo =
-      ev->root_ahi = -1;
-  for (int i = 0; i < 2; i++)
+  ev->root_theta = ev->root_x = ev->root_alo = ev->root_ahi = -1;
+  for (size_t i = 0; i < AE_MAX_DOFS; i++) ev->root_dof[i] = -1;
+  for (size_t i = 0; i < ev->nd; i++)
     if (ev->d[i].active) ev->root_dof[i] = ev->n_roots++;
-  if (c->theta_max > 0 && ev->d[1].active) ev->root_theta = ev->n_roots++;
-  if (c->x_max > 0 && ev->d[0].active) ev->root_x = ev->n_roots++;
+  if (c->theta_max > 0 && ev->pitch >= 0 && ev->d[ev->pitch].active) ev->root_theta = ev->n_roots++;
+  if (c->x_max > 0 && ev->heave >= 0 && ev->d[ev->heave].active) ev->root_x = ev->n_roots++;
   if (isfinite(c->alpha_lo) && isfinite(c->alpha_hi)) {
     ev->root_alo = ev->n_roots++;
     ev->root_ahi = ev->n_roots++;
@@ -304,21 +318,25 @@ int ae_events_create(const ae_model *m, const ae_events_config *c, const double 
   }
   /* A dof released from rest (q̇ = 0) starts at a turning point CVODE cannot report. */
   if (ae_model_rhs(m, 0.0, y0, ydot, &e) == AE_OK)
-    for (int i = 0; i < 2; i++)
-      if (ev->d[i].active && y0[2 + i] == 0 && ydot[2 + i] != 0 &&
-          fabs(y0[i] - ev->d[i].q_eq) > ev->d[i].floor)
-        ae_events_add_peak(ev, 0.0, i, ydot[2 + i] < 0 ? 1 : -1, y0[i]);
+    for (int i = 0; i < (int)ev->nd; i++) {
+      const dof_track *d = &ev->d[i];
+      if (d->active && y0[d->qdot] == 0 && ydot[d->qdot] != 0 &&
+          fabs(y0[d->q] - d->q_eq) > d->floor)
+        ae_events_add_peak(ev, 0.0, i, ydot[d->qdot] < 0 ? 1 : -1, y0[d->q]);
+    }
   /* Already beyond a limit at the start: the run stops at once. */
-  if (c->theta_max > 0 && fabs(y0[1]) > c->theta_max) {
+  double theta0 = ev->pitch >= 0 ? y0[ev->d[ev->pitch].q] : 0;
+  double x0 = ev->heave >= 0 ? y0[ev->d[ev->heave].q] : 0;
+  if (c->theta_max > 0 && fabs(theta0) > c->theta_max) {
     ev->limit_hit = 1;
     snprintf(ev->limit, sizeof ev->limit, "theta_max");
     ev->limit_time = 0;
-    ev->limit_value = y0[1];
-  } else if (c->x_max > 0 && fabs(y0[0]) > c->x_max) {
+    ev->limit_value = theta0;
+  } else if (c->x_max > 0 && fabs(x0) > c->x_max) {
     ev->limit_hit = 1;
     snprintf(ev->limit, sizeof ev->limit, "x_max");
     ev->limit_time = 0;
-    ev->limit_value = y0[0];
+    ev->limit_value = x0;
   }
   free(buf);
   *out = ev;
@@ -327,7 +345,7 @@ int ae_events_create(const ae_model *m, const ae_events_config *c, const double 
 
 void ae_events_free(ae_events *ev) {
   if (!ev) return;
-  for (int i = 0; i < 2; i++) {
+  for (int i = 0; i < AE_MAX_DOFS; i++) {
     free(ev->d[i].at);
     free(ev->d[i].aa);
   }
@@ -342,22 +360,23 @@ void ae_events_free(ae_events *ev) {
 
 /* ---------------------------------------------------------------- verdict */
 
-/* The dof the verdict reads: the one with the larger latest amplitude, x in semichords
- * against θ in radians. */
+/* The dof the verdict reads: the moving one with the largest latest amplitude, lengths in
+ * semichords against θ in radians (the first in table order on a tie). */
 static int primary_dof(const ae_events *ev) {
-  if (!ev->d[0].active) return 1;
-  if (!ev->d[1].active) return 0;
-  double a[2];
-  for (int i = 0; i < 2; i++) {
+  int best = -1;
+  double a_best = 0;
+  for (int i = 0; i < (int)ev->nd; i++) {
     const dof_track *d = &ev->d[i];
-    a[i] = d->n_amp ? d->aa[d->n_amp - 1] / d->scale : (d->rest ? 0 : -1);
+    if (!d->active) continue;
+    double a = d->n_amp ? d->aa[d->n_amp - 1] / d->scale : (d->rest ? 0 : -1);
+    if (best < 0 || a > a_best) best = i, a_best = a;
   }
-  return a[1] > a[0] ? 1 : 0;
+  return best < 0 ? 0 : best;
 }
 
-/* Value in the unit evidence speaks (deg for θ, m for x). */
-static double shown(int dof, double v) { return dof ? v * RAD2DEG : v; }
-static const char *shown_units(int dof) { return dof ? "deg" : "m"; }
+/* Value in the unit evidence speaks (deg for θ, m for lengths). */
+static double shown(const dof_track *d, double v) { return d->is_angle ? v * RAD2DEG : v; }
+static const char *shown_units(const dof_track *d) { return d->is_angle ? "deg" : "m"; }
 
 /* Limit cycle over the last 2·lco_cycles half cycles: the amplitudes and the full periods
  * (max-to-max: half periods alternate for an asymmetric cycle) spread by at most lco_tol,
@@ -403,7 +422,7 @@ static int check_lco(ae_events *ev, int dof, char *why, size_t size) {
   snprintf(why, size,
            "%s amplitude %.6g %s held within %.2g %% and the period %.6g s within %.2g %% over "
            "the last %zu cycles (t = %.6g to %.6g s); %s",
-           d->name, shown(dof, amean), shown_units(dof), 100 * aspread, pmean, 100 * pspread,
+           d->name, shown(d, amean), shown_units(d), 100 * aspread, pmean, 100 * pspread,
            ev->c.lco_cycles, d->at[n - L], d->at[n - 1], how);
   return 1;
 }
@@ -427,7 +446,7 @@ static ae_verdict check_growth(ae_events *ev, int dof, char *why, size_t size) {
            "(t = %.6g to %.6g s; halves %.6g and %.6g); frequency %.6g Hz; amplitude now "
            "%.6g %s",
            e.sigma, e.sigma_se, e.log_decrement, W, d->name, d->at[n - W], d->at[n - 1],
-           e0.sigma, e1.sigma, e.frequency_hz, shown(dof, d->aa[n - 1]), shown_units(dof));
+           e0.sigma, e1.sigma, e.frequency_hz, shown(d, d->aa[n - 1]), shown_units(d));
   return e.sigma > 0 ? AE_VERDICT_GROWING : AE_VERDICT_DECAYING;
 }
 
@@ -451,8 +470,8 @@ static int evaluate(ae_events *ev, double t) {
     ae_envelope e = estimate(ev, d, dof, n, w >= 3 ? w : 0);
     snprintf(why, sizeof why, "%s decayed to rest: its half-cycle amplitude fell below the "
              "noise floor %.3g %s (%g x the absolute tolerance) at t = %.6g s; over the last "
-             "%zu half cycles before, sigma = %.6g +- %.2g 1/s", d->name, shown(dof, d->floor),
-             shown_units(dof), NOISE_ATOL, t, w, e.sigma, e.sigma_se);
+             "%zu half cycles before, sigma = %.6g +- %.2g 1/s", d->name, shown(d, d->floor),
+             shown_units(d), NOISE_ATOL, t, w, e.sigma, e.sigma_se);
   } else if (check_lco(ev, dof, why, sizeof why)) {
     v = AE_VERDICT_LIMIT_CYCLE;
   } else {
@@ -500,7 +519,7 @@ static int add_amplitude(ae_events *ev, int dof, double t, double A) {
 }
 
 static int add_peak(ae_events *ev, double t, int dof, int kind, double value) {
-  if (dof < 0 || dof > 1) return 0;
+  if (dof < 0 || dof >= (int)ev->nd) return 0;
   dof_track *d = &ev->d[dof];
   if (grow((void **)&ev->peaks, &ev->cap_peaks, ev->n_peaks + 1, sizeof *ev->peaks))
     return AE_ERR_NOMEM;
@@ -541,21 +560,23 @@ int ae_events_add_peak(ae_events *ev, double t, int dof, int kind, double value)
  * slow coupled dof, turns within that; the heave of the Lee section drifts ten times the
  * pitch perturbation for half its 31 s period). */
 static int check_divergence(ae_events *ev, double t, const double *y) {
-  for (int i = 0; i < 2; i++) {
-    dof_track *d = &ev->d[i], *o = &ev->d[1 - i];
+  for (int i = 0; i < (int)ev->nd; i++) {
+    dof_track *d = &ev->d[i];
     if (!d->active) continue;
-    /* Coupled dofs: one driven by the other's oscillation moves by about the other's swing
-     * (x in semichords against θ in radians), whatever its own last swings were. */
-    double ref = o->active ? fmax(d->ref, o->ref / o->scale * d->scale) : d->ref;
-    double exc = y[i] - d->last_v;
-    if (fabs(exc) <= sqrt(ev->c.divergence_factor) * ref) d->mid_t = t, d->mid_v = y[i];
+    /* Coupled dofs: one driven by another's oscillation moves by about that one's swing
+     * (lengths in semichords against θ in radians), whatever its own last swings were. */
+    double ref = d->ref;
+    for (int j = 0; j < (int)ev->nd; j++)
+      if (j != i && ev->d[j].active) ref = fmax(ref, ev->d[j].ref / ev->d[j].scale * d->scale);
+    double q = y[d->q], exc = q - d->last_v;
+    if (fabs(exc) <= sqrt(ev->c.divergence_factor) * ref) d->mid_t = t, d->mid_v = q;
     if (fabs(exc) <= 10 * d->floor) d->calm_t = t;
-    if (!(fabs(exc) > ev->c.divergence_factor * ref && exc * y[2 + i] > 0 &&
+    if (!(fabs(exc) > ev->c.divergence_factor * ref && exc * y[d->qdot] > 0 &&
           t - d->calm_t > ev->t_slow))
       continue;
     ev->diverged = 1;
     double base = isfinite(d->q_eq) ? d->q_eq : 0;
-    double r0 = fabs(d->mid_v - base), r1 = fabs(y[i] - base);
+    double r0 = fabs(d->mid_v - base), r1 = fabs(q - base);
     ev->div_rate = r0 > 0 && t > d->mid_t ? log(r1 / r0) / (t - d->mid_t) : NAN;
     char why[640];
     snprintf(why, sizeof why,
@@ -563,8 +584,8 @@ static int check_divergence(ae_events *ev, double t, const double *y) {
              "without turning (for longer than the slowest natural period %.4g s): %.3g "
              "times the reference swing %.3g %s (events.divergence_factor = %g); exponent "
              "about %.4g 1/s",
-             d->name, shown(i, d->last_v), shown_units(i), d->last_t, shown(i, y[i]),
-             shown_units(i), t, ev->t_slow, fabs(exc) / ref, shown(i, ref), shown_units(i),
+             d->name, shown(d, d->last_v), shown_units(d), d->last_t, shown(d, q),
+             shown_units(d), t, ev->t_slow, fabs(exc) / ref, shown(d, ref), shown_units(d),
              ev->c.divergence_factor, ev->div_rate);
     settle(ev, AE_VERDICT_DIVERGENCE, t, why);
     return ev->c.stop != AE_STOP_NEVER;
@@ -591,20 +612,21 @@ static int ev_sample(void *user, double t, const double *y, ae_error *err) {
 
 static int ev_roots(void *user, double t, const double *y, double *g) {
   ae_events *ev = user;
-  for (int i = 0; i < 2; i++)
-    if (ev->root_dof[i] >= 0) g[ev->root_dof[i]] = y[2 + i];
+  for (size_t i = 0; i < ev->nd; i++)
+    if (ev->root_dof[i] >= 0) g[ev->root_dof[i]] = y[ev->d[i].qdot];
   /* A dof truly at rest (q̇ = 0 and q̈ = 0, e.g. before a gust arrives) would make its root
    * function identically zero, which CVODE warns about and cannot use: it reads 1 there
    * (the start of the motion may then count as a turning point). An exact zero of a moving
    * dof (q̈ != 0) stays 0: a stand-in value there confuses CVODE's root bracketing. */
-  for (int i = 0; i < 2; i++) {
+  for (size_t i = 0; i < ev->nd; i++) {
     int r = ev->root_dof[i];
-    if (r < 0 || y[2 + i] != 0) continue;
+    size_t qd = ev->d[i].qdot;
+    if (r < 0 || y[qd] != 0) continue;
     ae_error e;
-    if (ae_model_rhs(ev->m, t, y, ev->ydot, &e) == AE_OK && ev->ydot[2 + i] == 0) g[r] = 1;
+    if (ae_model_rhs(ev->m, t, y, ev->ydot, &e) == AE_OK && ev->ydot[qd] == 0) g[r] = 1;
   }
-  if (ev->root_theta >= 0) g[ev->root_theta] = ev->c.theta_max - fabs(y[1]);
-  if (ev->root_x >= 0) g[ev->root_x] = ev->c.x_max - fabs(y[0]);
+  if (ev->root_theta >= 0) g[ev->root_theta] = ev->c.theta_max - fabs(y[ev->d[ev->pitch].q]);
+  if (ev->root_x >= 0) g[ev->root_x] = ev->c.x_max - fabs(y[ev->d[ev->heave].q]);
   if (ev->root_alo >= 0) {
     ae_error e;
     if (ae_model_outputs(ev->m, t, y, ev->outbuf, &e) == AE_OK) {
@@ -628,16 +650,17 @@ static void hit_limit(ae_events *ev, double t, const char *name, double value) {
 static int ev_on_root(void *user, double t, const double *y, const int *which, ae_error *err) {
   ae_events *ev = user;
   int stop = 0;
-  for (int i = 0; i < 2; i++) {
+  for (int i = 0; i < (int)ev->nd; i++) {
     int r = ev->root_dof[i];
     if (r < 0 || !which[r]) continue;
     /* q̇ crossing from + to − (which = −1) is a maximum. */
-    int rc = add_peak(ev, t, i, -which[r], y[i]);
+    int rc = add_peak(ev, t, i, -which[r], y[ev->d[i].q]);
     if (rc < 0) return ae_error_set(err, rc, NULL, 0, NULL, "out of memory in the event layer");
     stop |= rc;
   }
-  if (ev->root_theta >= 0 && which[ev->root_theta] < 0) hit_limit(ev, t, "theta_max", y[1]);
-  if (ev->root_x >= 0 && which[ev->root_x] < 0) hit_limit(ev, t, "x_max", y[0]);
+  if (ev->root_theta >= 0 && which[ev->root_theta] < 0)
+    hit_limit(ev, t, "theta_max", y[ev->d[ev->pitch].q]);
+  if (ev->root_x >= 0 && which[ev->root_x] < 0) hit_limit(ev, t, "x_max", y[ev->d[ev->heave].q]);
   if (ev->root_alo >= 0 && (which[ev->root_alo] < 0 || which[ev->root_ahi] < 0)) {
     ae_error e;
     double a = ae_model_outputs(ev->m, t, y, ev->outbuf, &e) == AE_OK
@@ -754,7 +777,7 @@ static void unsettled_verdict(ae_events *ev, int dof, double t) {
            "not settled by t = %.6g s: over the last %zu half cycles of %s sigma = %.6g +- "
            "%.2g 1/s (|sigma|*T = %.3g), frequency %.6g Hz, amplitude %.6g %s",
            t, w, d->name, e1.sigma, e1.sigma_se, per_cycle, e1.frequency_hz,
-           shown(dof, d->aa[n - 1]), shown_units(dof));
+           shown(d, d->aa[n - 1]), shown_units(d));
 }
 
 void ae_events_finish(ae_events *ev, double t, const double *y, double t_end) {
@@ -796,11 +819,12 @@ void ae_events_finish(ae_events *ev, double t, const double *y, double t_end) {
   /* Numbers of the primary dof at the end of the run. */
   size_t n = d->n_amp, w = n < ev->c.window ? n : ev->c.window;
   ae_envelope e = estimate(ev, d, dof, n, w >= 3 ? w : 0);
-  for (int i = 0; i < 2; i++) {
+  for (int i = 0; i < (int)ev->nd; i++) {
     const dof_track *di = &ev->d[i];
     size_t ni = di->n_amp, wi = ni < ev->c.window ? ni : ev->c.window;
     s->env[i] = estimate(ev, di, i, ni, wi >= 3 ? wi : 0);
   }
+  s->ndofs = ev->nd;
   s->growth_rate = e.sigma;
   s->growth_rate_se = e.sigma_se;
   if (s->verdict == AE_VERDICT_DIVERGENCE) {
@@ -814,8 +838,11 @@ void ae_events_finish(ae_events *ev, double t, const double *y, double t_end) {
   s->frequency_hz_se = e.frequency_hz_se;
   s->log_decrement = e.log_decrement;
   s->log_decrement_se = e.log_decrement_se;
-  last_cycle(&ev->d[0], &s->amplitude_x, &s->mean_x);
-  last_cycle(&ev->d[1], &s->amplitude_theta, &s->mean_theta);
+  for (size_t i = 0; i < ev->nd; i++) last_cycle(&ev->d[i], &s->amplitude[i], &s->mean[i]);
+  s->amplitude_x = ev->heave >= 0 ? s->amplitude[ev->heave] : 0;
+  s->mean_x = ev->heave >= 0 ? s->mean[ev->heave] : 0;
+  s->amplitude_theta = ev->pitch >= 0 ? s->amplitude[ev->pitch] : 0;
+  s->mean_theta = ev->pitch >= 0 ? s->mean[ev->pitch] : 0;
 }
 
 const ae_events_summary *ae_events_result(const ae_events *ev) { return &ev->s; }
@@ -908,7 +935,7 @@ int ae_events_write(const ae_events *ev, ae_h5 *h, const char *g, ae_error *err)
   if (!rc) rc = ae_h5_attr_string(h, g, "evidence", s->evidence, err);
   if (!rc) rc = ae_h5_attr_string(h, g, "stop_rule", ae_stop_rule_name(s->stop), err);
   if (!rc) rc = ae_h5_attr_int(h, g, "stopped_early", s->stopped_early, err);
-  if (!rc) rc = ae_h5_attr_string(h, g, "primary_dof", s->primary_dof ? "theta" : "x", err);
+  if (!rc) rc = ae_h5_attr_string(h, g, "primary_dof", ae_model_dof(ev->m, (size_t)s->primary_dof)->name, err);
   const struct {
     const char *name;
     double v;

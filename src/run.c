@@ -32,8 +32,12 @@ static int sample(void *user, double t, const double *y, ae_error *err) {
   memcpy(s->row + 1, y, s->n_states * sizeof *y);
   int rc = ae_model_outputs(s->model, t, y, s->row + 1 + s->n_states, err);
   if (rc) return rc;
-  s->res->peak_abs_x = fmax(s->res->peak_abs_x, fabs(y[0]));
-  s->res->peak_abs_theta = fmax(s->res->peak_abs_theta, fabs(y[1]));
+  for (size_t i = 0; i < ae_model_ndofs(s->model); i++) {
+    const ae_dof *d = ae_model_dof(s->model, i);
+    s->res->peak_abs[d->kind] = fmax(s->res->peak_abs[d->kind], fabs(y[d->q]));
+  }
+  s->res->peak_abs_x = s->res->peak_abs[AE_DOF_HEAVE];
+  s->res->peak_abs_theta = s->res->peak_abs[AE_DOF_PITCH];
   s->res->n_samples++;
   s->res->t_reached = t;
   return ae_h5_table_append(s->table, s->row, err);
@@ -73,7 +77,7 @@ static int write_footer(ae_h5 *h, const ae_run_result *res, const ae_model *m,
   size_t n = ae_model_nstates(m);
   if (!rc) rc = ae_h5_write_doubles(h, "/run/final_state", 1, &n, res->y_final, "",
                                     "state at t_reached, in the order of /run/state_names", err);
-  const char *names[AE_RUN_MAX_STATES];
+  const char *names[AE_MAX_STATES];
   for (size_t i = 0; i < n; i++) names[i] = res->state_names[i];
   if (!rc) rc = ae_h5_write_strings(h, "/run/state_names", n, names, "state names", err);
   if (!rc && ev) rc = ae_events_write(ev, h, "/events", err);
@@ -102,8 +106,8 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   int rc = ae_scenario_make_polar(s, &polar, err);
   if (!rc) rc = ae_model_create(p, polar, &m, err);
   size_t n = m ? ae_model_nstates(m) : 0, n_out = m ? ae_model_noutputs(m) : 0;
-  if (!rc && n > AE_RUN_MAX_STATES)
-    rc = ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "%zu states: at most %d", n, AE_RUN_MAX_STATES);
+  if (!rc && n > AE_MAX_STATES)
+    rc = ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "%zu states: at most %d", n, AE_MAX_STATES);
   if (!rc) {
     buf = calloc(2 * n + 2 * (1 + n + n_out), sizeof *buf);
     if (!buf) rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");

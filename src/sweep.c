@@ -329,7 +329,8 @@ static void run_chain(sweep_ctx *c) {
     if (i > 0 && c->jobs[i - 1].row->status == AE_OK) {
       const sweep_job *prev = &c->jobs[i - 1];
       memcpy(j->y0, prev->y_final, j->n_states * sizeof *j->y0);
-      j->y0[j->n_states - 1] = j->y0[j->n_states - 2] = 0; /* work integrals restart */
+      for (size_t k = 0; k < j->n_states; k++) /* the work integrals restart */
+        if (ae_model_state(c->names, k)->owner == AE_STATE_DIAGNOSTIC) j->y0[k] = 0;
     } else {
       j->y0 = NULL;
     }

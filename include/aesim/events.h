@@ -87,7 +87,7 @@ AE_API int ae_events_config_from_params(const ae_params *p, const ae_polar *pola
 /* One turning point. */
 typedef struct ae_peak {
   double t;
-  int dof;      /* 0 = x, 1 = θ */
+  int dof;      /* index in the model's dof table (ae_model_dof): 0 = x, 1 = θ, 2 = y */
   int kind;     /* +1 maximum, −1 minimum */
   double value; /* m or rad */
 } ae_peak;
@@ -110,7 +110,7 @@ typedef struct ae_events_summary {
   double verdict_time;      /* s, when it settled; NaN if not */
   int stopped_early;        /* the stop rule ended the run before t_end */
   ae_stop_rule stop;
-  int primary_dof;          /* 0 = x, 1 = θ: the dof the verdict reads */
+  int primary_dof;          /* index in the dof table of the dof the verdict reads */
   /* Of the primary dof, at the end of the run: */
   double growth_rate, growth_rate_se;                 /* 1/s */
   double growth_rate_reduced, growth_rate_reduced_se; /* per unit s = U t / b */
@@ -118,8 +118,10 @@ typedef struct ae_events_summary {
   double log_decrement, log_decrement_se;
   /* Last cycle of each dof (half peak-to-peak and mid-point); 0 for a locked dof, NaN if
    * fewer than two turning points. */
-  double amplitude_x, amplitude_theta, mean_x, mean_theta;
-  ae_envelope env[2];       /* latest estimates of each dof */
+  size_t ndofs;             /* dofs in the model's table */
+  double amplitude[AE_MAX_DOFS], mean[AE_MAX_DOFS]; /* by dof-table index */
+  double amplitude_x, amplitude_theta, mean_x, mean_theta; /* the same for heave and pitch */
+  ae_envelope env[AE_MAX_DOFS]; /* latest estimates of each dof, by dof-table index */
   char limit[16];           /* "theta_max", "x_max", "alpha_range" or "" */
   double limit_time;        /* NaN if none */
   size_t n_peaks;

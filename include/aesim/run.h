@@ -16,15 +16,14 @@
 #include "aesim/scenario.h"
 #include "aesim/simulate.h"
 
-#define AE_RUN_MAX_STATES 64
-
 typedef struct ae_run_result {
   int status;             /* AE_OK or the failure's code */
   double t_end;           /* requested */
   double t_reached;       /* last valid time */
   size_t n_states;
-  char state_names[AE_RUN_MAX_STATES][32];
-  double y_final[AE_RUN_MAX_STATES];
+  char state_names[AE_MAX_STATES][32];
+  double y_final[AE_MAX_STATES];
+  double peak_abs[AE_MAX_DOFS]; /* max |q| over the samples, by ae_dof_kind (m or rad) */
   double peak_abs_x;      /* max |x| over the samples, m */
   double peak_abs_theta;  /* max |θ| over the samples, rad */
   size_t n_samples;
