@@ -894,13 +894,88 @@ static int exclusive_with(const ae_scenario *s, ae_error *err, const char *matri
   return AE_OK;
 }
 
+/* The moving dof kinds in order (heave, pitch, sway): the order of the full matrices. */
+static size_t moving_kinds(const ae_params *p, int *kinds) {
+  size_t n = 0;
+  for (int k = 0; k < AE_MAX_DOFS; k++)
+    if (ae_params_dof_moving(p, (ae_dof_kind)k)) kinds[n++] = k;
+  return n;
+}
+
+/* A given matrix: n² values for n moving dofs, symmetric (to 1e-12 of its largest entry),
+ * and for the mass matrix positive definite (Cholesky). */
+static int check_matrix(const ae_scenario *s, ae_error *err, const char *key,
+                        const ae_matrix *a, size_t n, int positive_definite) {
+  if (a->n != n * n)
+    return key_error(s, err, "structure", key, "%zu values: expected %zu (a %zux%zu matrix over "
+                     "the moving dofs, in the order heave, pitch, sway, row by row)", a->n,
+                     n * n, n, n);
+  double big = 0;
+  for (size_t i = 0; i < n * n; i++) big = fmax(big, fabs(a->v[i]));
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = i + 1; j < n; j++)
+      if (fabs(a->v[i * n + j] - a->v[j * n + i]) > 1e-12 * big)
+        return key_error(s, err, "structure", key, "not symmetric: entry (%zu,%zu) = %g but "
+                         "(%zu,%zu) = %g", i + 1, j + 1, a->v[i * n + j], j + 1, i + 1,
+                         a->v[j * n + i]);
+  if (!positive_definite) return AE_OK;
+  double L[AE_MAX_DOFS][AE_MAX_DOFS] = {{0}};
+  for (size_t j = 0; j < n; j++) {
+    double d = a->v[j * n + j];
+    for (size_t k = 0; k < j; k++) d -= L[j][k] * L[j][k];
+    if (!(d > 0))
+      return key_error(s, err, "structure", key, "not positive definite (Cholesky pivot %zu = "
+                       "%g <= 0): a mass matrix must have positive kinetic energy for every "
+                       "motion", j + 1, d);
+    L[j][j] = sqrt(d);
+    for (size_t i = j + 1; i < n; i++) {
+      double v = a->v[i * n + j];
+      for (size_t k = 0; k < j; k++) v -= L[i][k] * L[j][k];
+      L[i][j] = v / L[j][j];
+    }
+  }
+  return AE_OK;
+}
+
+static int check_matrices(const ae_scenario *s, ae_error *err) {
+  const ae_params *p = &s->p;
+  size_t n = 0;
+  for (int k = 0; k < AE_MAX_DOFS; k++) n += (size_t)ae_params_dof_moving(p, (ae_dof_kind)k);
+  int rc = AE_OK;
+  if (p->mass_matrix.n && (rc = check_matrix(s, err, "mass_matrix", &p->mass_matrix, n, 1)))
+    return rc;
+  if (p->damping_matrix.n &&
+      (rc = check_matrix(s, err, "damping_matrix", &p->damping_matrix, n, 0)))
+    return rc;
+  if (p->stiffness_matrix.n &&
+      (rc = check_matrix(s, err, "stiffness_matrix", &p->stiffness_matrix, n, 0)))
+    return rc;
+  return AE_OK;
+}
+
 /* Structure: the lecture's k, c, l (seed 000 slide 17: k_theta = k l², c_theta = c l²),
  * damping ratios of the uncoupled dofs, static unbalance. */
 static int resolve_structure(ae_scenario *s, const alt_values *alt, ae_error *err) {
   ae_params *p = &s->p;
   int rc;
   const char *S = "structure";
-  if ((rc = require(s, err, S, "m", "the mass per unit span (kg/m)"))) return rc;
+  if ((rc = check_matrices(s, err))) return rc;
+  if (given(s, S, "mass_matrix") && (ae_params_dof_moving(p, AE_DOF_HEAVE) ||
+                                     ae_params_dof_moving(p, AE_DOF_SWAY))) {
+    /* m is the matrix's heave (or sway) diagonal; J and x_cg follow in build_matrices. */
+    if (given(s, S, "m"))
+      return key_error(s, err, S, "m", "structure.mass_matrix gives this part of the "
+                       "structure: remove m (or the matrix)");
+    int kinds[AE_MAX_DOFS];
+    size_t n = moving_kinds(p, kinds);
+    for (size_t i = 0; i < n; i++)
+      if (kinds[i] == AE_DOF_HEAVE || (kinds[i] == AE_DOF_SWAY && !p->m))
+        p->m = p->mass_matrix.v[i * n + i];
+    for (size_t i = 0; i < n; i++)
+      if (kinds[i] == AE_DOF_PITCH) p->J = p->mass_matrix.v[i * n + i];
+  } else if ((rc = require(s, err, S, "m", "the mass per unit span (kg/m)"))) {
+    return rc;
+  }
   if ((rc = exclusive(s, err, S, "x_cg", "static_unbalance"))) return rc;
   if (given(s, S, "static_unbalance")) p->x_cg = alt->static_unbalance / p->m;
   int lecture = given(s, S, "k") || given(s, S, "c") || given(s, S, "l");
@@ -982,9 +1057,7 @@ static void build_matrices(ae_params *p) {
   p->stiffness[P][P] = p->k_theta;
   p->stiffness[Y][Y] = p->k_y;
   int kinds[AE_MAX_DOFS];
-  size_t n = 0;
-  for (int k = 0; k < AE_MAX_DOFS; k++)
-    if (ae_params_dof_moving(p, (ae_dof_kind)k)) kinds[n++] = k;
+  size_t n = moving_kinds(p, kinds);
   const ae_matrix *given[3] = {&p->mass_matrix, &p->damping_matrix, &p->stiffness_matrix};
   double (*dest[3])[AE_MAX_DOFS] = {p->mass, p->damping, p->stiffness};
   for (int g = 0; g < 3; g++) {
@@ -1007,56 +1080,6 @@ static void build_matrices(ae_params *p) {
   p->c_y = p->damping[Y][Y];
 }
 
-/* A given matrix: n² values for n moving dofs, symmetric (to 1e-12 of its largest entry),
- * and for the mass matrix positive definite (Cholesky). */
-static int check_matrix(const ae_scenario *s, ae_error *err, const char *key,
-                        const ae_matrix *a, size_t n, int positive_definite) {
-  if (a->n != n * n)
-    return key_error(s, err, "structure", key, "%zu values: expected %zu (a %zux%zu matrix over "
-                     "the moving dofs, in the order heave, pitch, sway, row by row)", a->n,
-                     n * n, n, n);
-  double big = 0;
-  for (size_t i = 0; i < n * n; i++) big = fmax(big, fabs(a->v[i]));
-  for (size_t i = 0; i < n; i++)
-    for (size_t j = i + 1; j < n; j++)
-      if (fabs(a->v[i * n + j] - a->v[j * n + i]) > 1e-12 * big)
-        return key_error(s, err, "structure", key, "not symmetric: entry (%zu,%zu) = %g but "
-                         "(%zu,%zu) = %g", i + 1, j + 1, a->v[i * n + j], j + 1, i + 1,
-                         a->v[j * n + i]);
-  if (!positive_definite) return AE_OK;
-  double L[AE_MAX_DOFS][AE_MAX_DOFS] = {{0}};
-  for (size_t j = 0; j < n; j++) {
-    double d = a->v[j * n + j];
-    for (size_t k = 0; k < j; k++) d -= L[j][k] * L[j][k];
-    if (!(d > 0))
-      return key_error(s, err, "structure", key, "not positive definite (Cholesky pivot %zu = "
-                       "%g <= 0): a mass matrix must have positive kinetic energy for every "
-                       "motion", j + 1, d);
-    L[j][j] = sqrt(d);
-    for (size_t i = j + 1; i < n; i++) {
-      double v = a->v[i * n + j];
-      for (size_t k = 0; k < j; k++) v -= L[i][k] * L[j][k];
-      L[i][j] = v / L[j][j];
-    }
-  }
-  return AE_OK;
-}
-
-static int check_matrices(const ae_scenario *s, ae_error *err) {
-  const ae_params *p = &s->p;
-  size_t n = 0;
-  for (int k = 0; k < AE_MAX_DOFS; k++) n += (size_t)ae_params_dof_moving(p, (ae_dof_kind)k);
-  int rc = AE_OK;
-  if (p->mass_matrix.n && (rc = check_matrix(s, err, "mass_matrix", &p->mass_matrix, n, 1)))
-    return rc;
-  if (p->damping_matrix.n &&
-      (rc = check_matrix(s, err, "damping_matrix", &p->damping_matrix, n, 0)))
-    return rc;
-  if (p->stiffness_matrix.n &&
-      (rc = check_matrix(s, err, "stiffness_matrix", &p->stiffness_matrix, n, 0)))
-    return rc;
-  return AE_OK;
-}
 
 static int resolve_polar(ae_scenario *s, ae_error *err) {
   ae_params *p = &s->p;
@@ -1268,7 +1291,6 @@ static int resolve(ae_scenario *s, ae_error *err) {
     if ((rc = resolve_structure(s, &alt, err))) return rc;
     if ((rc = require(s, err, "flow", "U", "the mean wind speed (m/s)"))) return rc;
   }
-  if ((rc = check_matrices(s, err))) return rc;
   build_matrices(&s->p);
   if ((rc = resolve_polar(s, err))) return rc;
   if ((rc = resolve_aero_keys(s, err)) || (rc = resolve_gust(s, err))) return rc;

@@ -17,6 +17,7 @@ unit_tests = {
   'compare' : 'test_compare.c',
   'unsteady' : 'test_unsteady.c',
   'gust' : 'test_gust.c',
+  'structure' : 'test_structure.c',
 }
 foreach name, src : unit_tests
   exe = executable('test_' + name, src, dependencies : aesim_dep)

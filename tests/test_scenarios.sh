@@ -49,6 +49,10 @@ check gust_1cos_plunge decaying
 check gust_from_csv_file decaying
 check turbulence_buffeting irregular
 check langenuen_bridge_deck decaying "-0.01 < d['growth_rate'] < 0"
+# The 3-dof deck's verdict reads its sway, which decays at the structural plus the drag
+# damping, -(zeta_y w_y + rho U B C_D/(2m)) = -0.00625 1/s with C_D = 0.146 near 0 deg, about
+# the drag's static deflection rho U^2 B C_D/(2 k_y) = 1.2 to 1.5 m (C_D 0.125 to 0.15).
+check langenuen_deck_3dof decaying "-0.0066 < d['growth_rate'] < -0.0059 and 1.1 < d['final_state']['y'] < 1.5"
 check sharp_edged_gust_fixed_airfoil undetermined
 
 # The galloping limit cycle against Krylov–Bogoliubov averaging (Parkinson & Smith 1964):
