@@ -44,3 +44,16 @@ foreach h : public_headers
     configuration : {'H' : h})
   static_library('header_' + h, hdr_src, include_directories : inc, dependencies : [hdf5_dep])
 endforeach
+
+# A new aerodynamic model in one file plus one entry in the model list (src/meson.build's
+# aero_models): an aesim built with tests/aero_dummy.c added shows its keys, state and
+# channel without any other edit.
+dummy_externs = aero_externs + ['extern const ae_aero_model ae_aero_dummy_test;']
+dummy_entries = aero_entries + ['    &ae_aero_dummy_test,']
+dummy_registry_c = configure_file(input : aero_registry_template, output : 'aero_registry_dummy.c',
+  configuration : {'AERO_EXTERNS' : '\n'.join(dummy_externs),
+                   'AERO_ENTRIES' : '\n'.join(dummy_entries)})
+aesim_dummy = executable('aesim_dummy', aesim_cli_sources, dummy_registry_c, 'aero_dummy.c',
+  include_directories : [inc, src_inc], link_with : aesim_core, dependencies : aesim_deps)
+test('aero_dummy', bash, args : [files('test_aero_dummy.sh'), aesim_dummy, aesim_exe],
+  env : test_env, timeout : 60)
