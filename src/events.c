@@ -825,6 +825,7 @@ void ae_events_finish(ae_events *ev, double t, const double *y, double t_end) {
     s->env[i] = estimate(ev, di, i, ni, wi >= 3 ? wi : 0);
   }
   s->ndofs = ev->nd;
+  for (size_t i = 0; i < ev->nd; i++) s->dof_name[i] = ev->d[i].name;
   s->growth_rate = e.sigma;
   s->growth_rate_se = e.sigma_se;
   if (s->verdict == AE_VERDICT_DIVERGENCE) {

@@ -119,6 +119,7 @@ typedef struct ae_events_summary {
   /* Last cycle of each dof (half peak-to-peak and mid-point); 0 for a locked dof, NaN if
    * fewer than two turning points. */
   size_t ndofs;             /* dofs in the model's table */
+  const char *dof_name[AE_MAX_DOFS]; /* their names (ae_dof.name: "x", "theta", "y") */
   double amplitude[AE_MAX_DOFS], mean[AE_MAX_DOFS]; /* by dof-table index */
   double amplitude_x, amplitude_theta, mean_x, mean_theta; /* the same for heave and pitch */
   ae_envelope env[AE_MAX_DOFS]; /* latest estimates of each dof, by dof-table index */

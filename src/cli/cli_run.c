@@ -51,6 +51,9 @@ static void print_events_json(json_writer *w, const ae_run_result *r) {
   json_number(w, "x", r->amplitude_x);
   json_number(w, "theta", r->amplitude_theta);
   json_number(w, "theta_deg", r->amplitude_theta * 180.0 / M_PI);
+  for (size_t i = 0; i < e->ndofs; i++) /* further dofs (sway) by their names */
+    if (strcmp(e->dof_name[i], "x") && strcmp(e->dof_name[i], "theta"))
+      json_number(w, e->dof_name[i], e->amplitude[i]);
   json_end_object(w);
   json_string(w, "evidence", e->evidence);
 }
@@ -74,6 +77,8 @@ static void print_run_json(const ae_scenario *s, const char *scenario_path, cons
   json_end_object(&w);
   json_number(&w, "peak_abs_x_m", r->peak_abs_x);
   json_number(&w, "peak_abs_theta_deg", r->peak_abs_theta * 180.0 / M_PI);
+  if (s && ae_params_dof_moving(ae_scenario_params(s), AE_DOF_SWAY))
+    json_number(&w, "peak_abs_y_m", r->peak_abs[AE_DOF_SWAY]);
   json_int(&w, "samples", (long)r->n_samples);
   json_int(&w, "steps", r->stats.steps);
   json_int(&w, "rhs_evals", r->stats.rhs_evals + r->stats.lin_rhs_evals);
