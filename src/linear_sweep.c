@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "aesim/linear.h"
+#include "roots.h"
 
 struct ae_linear_sweep {
   size_t n_speeds, n;          /* speeds, active states (= modes) */
@@ -148,7 +149,7 @@ static size_t closest(const ae_linear_point *pt, double complex target, const do
   return best;
 }
 
-/* Re λ of the mode continuing `target` at speed U (Brent's function). */
+/* Re λ of the mode continuing `target` at speed U (the function whose root is the crossing). */
 typedef struct crossing_fn {
   ae_model *m;
   const double *y_guess;
@@ -156,59 +157,26 @@ typedef struct crossing_fn {
   double complex vref[64];
   ae_linear_point *pt;
   size_t j;
-  int ok;
   int use_det;        /* real crossing: root of det A instead of one eigenvalue's Re */
   double scale[64];   /* |λ_k| at the bracket start, for det A */
 } crossing_fn;
 
-static double crossing_eval(crossing_fn *f, double U) {
-  ae_error e;
-  if (ae_linear_at_speed(f->m, U, f->y_guess, f->pt, &e)) {
-    f->ok = 0;
-    return NAN;
-  }
+static int crossing_eval(void *ctx, double U, double *value, ae_error *err) {
+  crossing_fn *f = ctx;
+  int rc = ae_linear_at_speed(f->m, U, f->y_guess, f->pt, err);
+  if (rc) return rc;
   f->j = closest(f->pt, f->target, f->vref);
-  if (!f->use_det) return creal(f->pt->lambda[f->j]);
+  if (!f->use_det) {
+    *value = creal(f->pt->lambda[f->j]);
+    return AE_OK;
+  }
   /* A real eigenvalue through zero is a sign change of det A = Π λ_k (complex pairs add
    * |λ|² > 0): smooth in U, unlike picking one branch of a real pair born at coalescence.
    * Each factor is scaled by its size at the bracket start to keep the product O(1). */
   double complex d = 1;
   for (size_t k = 0; k < f->pt->n; k++) d *= f->pt->lambda[k] / f->scale[k];
-  return creal(d);
-}
-
-/* Brent's method (Brent 1973, ch. 4) on [a, b] with f(a)·f(b) < 0. */
-static double brent(crossing_fn *f, double a, double b, double fa, double fb, double tol) {
-  double c = a, fc = fa, d = b - a, e = d;
-  for (int it = 0; it < 200; it++) {
-    if (fb * fc > 0) c = a, fc = fa, d = e = b - a;
-    if (fabs(fc) < fabs(fb)) a = b, b = c, c = a, fa = fb, fb = fc, fc = fa;
-    double tol1 = 2 * 1e-16 * fabs(b) + 0.5 * tol, xm = 0.5 * (c - b);
-    if (fabs(xm) <= tol1 || fb == 0) return b;
-    if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) {
-      double s = fb / fa, p, q;
-      if (a == c) {
-        p = 2 * xm * s;
-        q = 1 - s;
-      } else {
-        double r = fb / fc;
-        q = fa / fc;
-        p = s * (2 * xm * q * (q - r) - (b - a) * (r - 1));
-        q = (q - 1) * (r - 1) * (s - 1);
-      }
-      if (p > 0) q = -q;
-      p = fabs(p);
-      if (2 * p < fmin(3 * xm * q - fabs(tol1 * q), fabs(e * q))) e = d, d = p / q;
-      else d = xm, e = d;
-    } else {
-      d = xm, e = d;
-    }
-    a = b, fa = fb;
-    b += fabs(d) > tol1 ? d : (xm > 0 ? tol1 : -tol1);
-    fb = crossing_eval(f, b);
-    if (!f->ok) return NAN;
-  }
-  return b;
+  *value = creal(d);
+  return AE_OK;
 }
 
 static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
@@ -225,10 +193,12 @@ static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
     free(pt); free(f);
     return;
   }
-  *f = (crossing_fn){.m = m, .y_guess = y_guess, .target = l0, .pt = pt, .ok = 1};
+  *f = (crossing_fn){.m = m, .y_guess = y_guess, .target = l0, .pt = pt};
   /* Reference eigenvector: the mode's shape at the bracket start, re-evaluated. */
-  crossing_eval(f, s->U[i - 1]);
-  if (f->ok) {
+  ae_error e;
+  double fa, fb, fU, U = NAN;
+  int rc = crossing_eval(f, s->U[i - 1], &fa, &e);
+  if (!rc) {
     size_t j0 = closest(pt, l0, (double complex[64]){0});
     unit_vector(pt, j0, f->vref);
     f->target = 0.5 * (l0 + l1);
@@ -237,10 +207,12 @@ static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
       for (size_t q = 0; q < pt->n; q++) f->scale[q] = fmax(cabs(pt->lambda[q]), 1e-300);
     }
     double a = s->U[i - 1], b = s->U[i];
-    double fa = crossing_eval(f, a), fb = crossing_eval(f, b);
-    double U = f->ok && fa * fb <= 0 ? brent(f, a, b, fa, fb, 1e-12 * b) : NAN;
-    if (isfinite(U)) {
-      crossing_eval(f, U);
+    rc = crossing_eval(f, a, &fa, &e);
+    if (!rc) rc = crossing_eval(f, b, &fb, &e);
+    if (!rc && !(fa * fb <= 0)) rc = AE_ERR_NOT_FOUND; /* no sign change after all */
+    if (!rc) rc = ae_root_brent(crossing_eval, f, a, b, fa, fb, 1e-12 * b, 200, &U, &e);
+    if (!rc) rc = crossing_eval(f, U, &fU, &e); /* the crossing mode's shape at U */
+    if (!rc) {
       if (f->use_det) { /* the crossing eigenvalue is the real one nearest zero */
         double best = INFINITY;
         for (size_t q = 0; q < pt->n; q++)

@@ -1,5 +1,6 @@
 aesim_sources = files(
   'error.c',
+  'roots.c',
   'polar.c',
   'h5out.c',
   'scenario.c',

@@ -32,6 +32,8 @@
 #include <math.h>
 #include <stdbool.h>
 
+#include "roots.h"
+
 /* re + i·im exactly, also for infinite or NaN parts (CMPLX is missing from some
  * compilers; C17 6.2.5p13 gives double complex the layout of double[2]). */
 static double complex cplx(double re, double im) {
@@ -472,47 +474,12 @@ static int pk_probe_eval(const pk_probe *pr, double U, double complex *p, ae_err
   return rc;
 }
 
-/* Brent's method (Brent 1973, "Algorithms for minimization without derivatives", ch. 4)
- * for Re p̄(U) = 0 on [a, b] with fa < 0 <= fb, to |Δ U| <= tol. */
-static int pk_brent(const pk_probe *pr, double a, double b, double fa, double fb, double tol,
-                    double *root, ae_error *err) {
-  double c = a, fc = fa, d = b - a, e = d;
-  for (int it = 0; it < 200; it++) {
-    if ((fb > 0 && fc > 0) || (fb < 0 && fc < 0)) c = a, fc = fa, d = e = b - a;
-    if (fabs(fc) < fabs(fb)) a = b, b = c, c = a, fa = fb, fb = fc, fc = fa;
-    double tol1 = 2 * DBL_EPSILON * fabs(b) + 0.5 * tol, xm = 0.5 * (c - b);
-    if (fabs(xm) <= tol1 || fb == 0) {
-      *root = b;
-      return AE_OK;
-    }
-    if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) { /* inverse quadratic / secant */
-      double s = fb / fa, pp, qq;
-      if (a == c) {
-        pp = 2 * xm * s, qq = 1 - s;
-      } else {
-        double qa = fa / fc, r = fb / fc;
-        pp = s * (2 * xm * qa * (qa - r) - (b - a) * (r - 1));
-        qq = (qa - 1) * (r - 1) * (s - 1);
-      }
-      if (pp > 0) qq = -qq;
-      pp = fabs(pp);
-      if (2 * pp < fmin(3 * xm * qq - fabs(tol1 * qq), fabs(e * qq))) {
-        e = d, d = pp / qq;
-      } else {
-        d = xm, e = d;
-      }
-    } else {
-      d = xm, e = d;
-    }
-    a = b, fa = fb;
-    b += fabs(d) > tol1 ? d : copysign(tol1, xm);
-    double complex p;
-    int rc = pk_probe_eval(pr, b, &p, err);
-    if (rc != AE_OK) return rc;
-    fb = creal(p);
-  }
-  return ae_error_set(err, AE_ERR_NUMERIC, NULL, 0, NULL,
-                      "p-k flutter: Brent refinement did not converge");
+/* Re p̄ of the probe's mode at U: the function whose root ae_root_brent finds. */
+static int pk_probe_re(void *ctx, double U, double *re, ae_error *err) {
+  double complex p;
+  int rc = pk_probe_eval(ctx, U, &p, err);
+  *re = creal(p);
+  return rc;
 }
 
 int ae_pk_flutter(const ae_typical_section *ts, double U_lo, double U_hi, double *U_flutter,
@@ -545,7 +512,8 @@ int ae_pk_flutter(const ae_typical_section *ts, double U_lo, double U_hi, double
       pk_probe pr = {ts, Uprev, {p[0], p[1]}, j};
       double root = NAN;
       double complex pr_p;
-      rc = pk_brent(&pr, Uprev, U, creal(p[j]), creal(pn[j]), 1e-10 * U, &root, err);
+      rc = ae_root_brent(pk_probe_re, &pr, Uprev, U, creal(p[j]), creal(pn[j]), 1e-10 * U, 200,
+                         &root, err);
       if (rc == AE_OK) rc = pk_probe_eval(&pr, root, &pr_p, err);
       if (rc != AE_OK) return rc;
       /* A p-k mode that jumped (see pk_march) can change sign without passing zero. */
