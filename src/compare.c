@@ -12,6 +12,7 @@
 #include "aesim/linear.h"
 #include "aesim/model.h"
 #include "aesim/parallel.h"
+#include "roots.h"
 
 static double now_seconds(void) {
   struct timespec ts;
@@ -212,46 +213,49 @@ static int add_search_run(ae_compare_result *res, const ae_compare_run *r) {
   return 0;
 }
 
-/* Regula falsi with the Illinois modification on σ(speed) in [a, b], σ(a) < 0 < σ(b):
- * superlinear, and the bracket always shrinks on both sides. Bisection where the secant
- * point is not usable or the run gave no number. */
-static double search_root(compare_ctx *c, double a, double b, double fa, double fb,
-                          ae_compare_result *res, ae_error *err) {
-  double tol = c->o->search_tol > 0 ? c->o->search_tol : 1e-5;
-  int side = 0;
-  for (int it = 0; it < 60 && (b - a) > tol * fabs(b); it++) {
-    double x = isfinite(fa) && isfinite(fb) && fb != fa ? b - fb * (b - a) / (fb - fa) : NAN;
-    if (!(x > a && x < b)) x = 0.5 * (a + b); /* no usable secant point: bisect */
-    ae_compare_run r;
-    run_speed(c, x, &r, NULL);
-    if (add_search_run(res, &r)) {
-      ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-      return NAN;
-    }
-    if (c->o->progress) c->o->progress(c->o->progress_user, c->o->n_speeds + res->n_search, 0);
-    int sg = growth_sign(&r);
-    double fx = sg ? r.growth_rate : NAN;
-    if (sg == 0 && r.verdict != AE_VERDICT_DIVERGENCE && r.verdict != AE_VERDICT_LIMIT_EXCEEDED) {
-      /* No reading (irregular, undetermined, failed): the side of the root is unknown. */
-      snprintf(res->note, sizeof res->note,
-               "the search stopped: its run at %.8g gave no growth reading (%s%s%.300s)", x,
-               ae_verdict_name(r.verdict), r.status ? ": " : "", r.error);
-      res->search_width = (b - a) / fabs(b);
-      return NAN;
-    }
-    if (sg < 0) {
-      a = x, fa = fx;
-      if (side == -1 && isfinite(fb)) fb *= 0.5;
-      side = -1;
-    } else {
-      b = x, fb = sg > 0 ? fx : NAN;
-      if (side == 1 && isfinite(fa)) fa *= 0.5;
-      side = 1;
-    }
+/* One run of the flutter search: the side of the root its measured growth gives. */
+typedef struct search_ctx {
+  compare_ctx *c;
+  ae_compare_result *res;
+} search_ctx;
+
+static int search_read(void *ctx, double x, ae_reading *rd, ae_error *err) {
+  search_ctx *sc = ctx;
+  compare_ctx *c = sc->c;
+  ae_compare_result *res = sc->res;
+  ae_compare_run r;
+  run_speed(c, x, &r, NULL);
+  if (add_search_run(res, &r)) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  if (c->o->progress) c->o->progress(c->o->progress_user, c->o->n_speeds + res->n_search, 0);
+  int sg = growth_sign(&r);
+  if (sg == 0 && r.verdict != AE_VERDICT_DIVERGENCE && r.verdict != AE_VERDICT_LIMIT_EXCEEDED) {
+    /* No reading (irregular, undetermined, failed): the side of the root is unknown. */
+    snprintf(res->note, sizeof res->note,
+             "the search stopped: its run at %.8g gave no growth reading (%s%s%.300s)", x,
+             ae_verdict_name(r.verdict), r.status ? ": " : "", r.error);
+    *rd = (ae_reading){AE_SIDE_NONE, NAN};
+    return AE_OK;
   }
-  res->search_width = (b - a) / fabs(b);
-  /* The root of the final secant (the bracket's ends with their measured σ). */
-  return isfinite(fa) && isfinite(fb) && fb != fa ? b - fb * (b - a) / (fb - fa) : 0.5 * (a + b);
+  /* A runaway or a limit is on the unstable side, without a growth rate to interpolate. */
+  *rd = (ae_reading){sg < 0 ? AE_SIDE_NEG : AE_SIDE_POS, sg ? r.growth_rate : NAN};
+  return AE_OK;
+}
+
+/* The Illinois regula falsi (roots.h) on σ(speed) in [a, b], σ(a) < 0 < σ(b): superlinear,
+ * and the bracket always shrinks on both sides; bisection where the secant point is not
+ * usable or a run gave no number. *U is the root of the final secant (the bracket's ends
+ * with their measured σ), NaN if a run gave no reading. */
+static int search_root(compare_ctx *c, double a, double b, double fa, double fb,
+                       ae_compare_result *res, double *U, ae_error *err) {
+  double tol = c->o->search_tol > 0 ? c->o->search_tol : 1e-5;
+  search_ctx sc = {c, res};
+  ae_bracket br = {.neg = a, .pos = b, .fneg = fa, .fpos = fb, .last = AE_SIDE_NONE};
+  ae_bracket_end end;
+  int rc = ae_bracket_illinois(search_read, &sc, &br, tol, 60, &end, err);
+  if (rc) return rc;
+  res->search_width = (br.pos - br.neg) / fabs(br.pos);
+  *U = end == AE_BRACKET_NO_READING ? NAN : ae_bracket_estimate(&br);
+  return AE_OK;
 }
 
 static int nonlinear_flutter(compare_ctx *c, ae_compare_result *res, ae_error *err) {
@@ -259,17 +263,9 @@ static int nonlinear_flutter(compare_ctx *c, ae_compare_result *res, ae_error *e
   for (size_t i = 0; i + 1 < res->n_rows; i++) {
     const ae_compare_run *r0 = &res->rows[i].run, *r1 = &res->rows[i + 1].run;
     int s0 = growth_sign(r0), s1 = growth_sign(r1);
-    if (s0 < 0 && s1 > 0) {
-      ae_error e;
-      ae_error_clear(&e);
-      double U = search_root(c, r0->speed, r1->speed, r0->growth_rate, r1->growth_rate, res, &e);
-      if (e.code) {
-        if (err) *err = e;
-        return e.code;
-      }
-      res->nonlinear_flutter_speed = U;
-      return AE_OK;
-    }
+    if (s0 < 0 && s1 > 0)
+      return search_root(c, r0->speed, r1->speed, r0->growth_rate, r1->growth_rate, res,
+                         &res->nonlinear_flutter_speed, err);
     if (s0 < 0 && (r1->verdict == AE_VERDICT_DIVERGENCE || r1->verdict == AE_VERDICT_LIMIT_EXCEEDED)) {
       snprintf(res->note, sizeof res->note,
                "the first unstable grid speed %.8g is %s, not an oscillatory growth: no flutter "

@@ -244,35 +244,61 @@ static double pk_residual(const ae_typical_section *ts, double U, ae_pk_form for
   return cimag(*z) - w;
 }
 
+/* Converged when |Δk| <= 1e-12 max(1, |k|), i.e. |r| <= 1e-12 max(U*, |ω|). */
+static bool pk_converged(double U, double w, double r) {
+  return fabs(r) <= PK_TOL * fmax(U, fabs(w));
+}
+
+/* r(ω) as a reading of the bracketing search; the root nearest to ref lands in z. */
+typedef struct pk_resid {
+  const ae_typical_section *ts;
+  double U;
+  ae_pk_form form;
+  double complex ref, z;
+} pk_resid;
+
+static int pk_read(void *ctx, double w, ae_reading *rd, ae_error *err) {
+  (void)err;
+  pk_resid *c = ctx;
+  double r = pk_residual(c->ts, c->U, c->form, w, c->ref, &c->z);
+  ae_side side = !isfinite(r) ? AE_SIDE_NONE
+                 : pk_converged(c->U, w, r) ? AE_SIDE_ROOT
+                 : r < 0 ? AE_SIDE_NEG : AE_SIDE_POS;
+  *rd = (ae_reading){side, r};
+  return AE_OK;
+}
+
 /* Solve r(ω) = 0 from the two iterates (a, fa), (b, fb): secant steps (which, unlike the
  * plain fixed point ω ← Im p̄, also converge where dIm p̄/dω > 1) until two iterates
- * bracket the solution, then the Illinois variant of regula falsi, which keeps it
- * bracketed. Converged when |Δk| <= 1e-12 max(1, |k|), i.e. |r| <= 1e-12 max(U*, |ω|). */
+ * bracket the solution, then the Illinois regula falsi (roots.h), which keeps it
+ * bracketed; PK_MAX_ITER residuals in all (counting a and b). A bracket that shrinks to
+ * rounding without a zero is a sign change where the nearest root switched branch. */
 static int pk_solve(const ae_typical_section *ts, double U, ae_pk_form form,
                     double complex ref, double a, double fa, double b, double fb,
                     double complex *p_out) {
-  double complex z = pk_root_near(ts, U, form, b, ref);
-  bool bracketed = (fa < 0) != (fb < 0);
-  for (int it = 2; it < PK_MAX_ITER && isfinite(fb); it++) {
-    if (fabs(fb) <= PK_TOL * fmax(U, fabs(b))) {
-      *p_out = z;
+  pk_resid c = {ts, U, form, ref, pk_root_near(ts, U, form, b, ref)};
+  int it = 2;
+  for (; it < PK_MAX_ITER && isfinite(fb); it++) {
+    if (pk_converged(U, b, fb)) {
+      *p_out = c.z;
       return AE_OK;
     }
-    if (bracketed && fabs(b - a) <= 4 * DBL_EPSILON * fmax(fabs(a), fabs(b)))
-      break; /* a sign change without a zero: the nearest root switched branch here */
-    double c = fb != fa ? b - fb * (b - a) / (fb - fa) : b + fb; /* secant / false position */
-    if (!isfinite(c)) break;
-    double fc = pk_residual(ts, U, form, c, ref, &z);
-    bool flip = (fc < 0) != (fb < 0);
-    if (bracketed && !flip) {
-      fa *= 0.5; /* Illinois: the end kept twice in a row has its residual halved */
-    } else {
-      a = b, fa = fb;
-    }
-    bracketed = bracketed || flip;
-    b = c, fb = fc;
+    if ((fa < 0) != (fb < 0)) break; /* bracketed */
+    double w = fb != fa ? b - fb * (b - a) / (fb - fa) : b + fb; /* secant */
+    if (!isfinite(w)) return AE_ERR_NUMERIC;
+    a = b, fa = fb;
+    b = w, fb = pk_residual(ts, U, form, w, ref, &c.z);
   }
-  return AE_ERR_NUMERIC;
+  if (it >= PK_MAX_ITER || !isfinite(fb)) return AE_ERR_NUMERIC;
+  /* b is the newer iterate: the end moved last, for the Illinois rule. */
+  ae_bracket br = fa < 0 ? (ae_bracket){a, b, fa, fb, AE_SIDE_POS, b}
+                         : (ae_bracket){b, a, fb, fa, AE_SIDE_NEG, b};
+  ae_bracket_end end;
+  if (ae_bracket_illinois(pk_read, &c, &br, 4 * DBL_EPSILON, PK_MAX_ITER - it, &end, NULL) ||
+      end != AE_BRACKET_ROOT)
+    return AE_ERR_NUMERIC;
+  *p_out = c.z;
+  return AE_OK;
 }
 
 /* The mode nearest to guess at speed U: k = Im p̄ / U* solved by pk_solve, started with
@@ -282,7 +308,7 @@ static int pk_mode(const ae_typical_section *ts, double U, ae_pk_form form,
   double complex z;
   double a = cimag(guess), fa = pk_residual(ts, U, form, a, guess, &z);
   /* No C(k) dependence at U* = 0 in the Laplace form: one solve is exact. */
-  if (fabs(fa) <= PK_TOL * fmax(U, fabs(a)) || (U == 0 && form == AE_PK_LAPLACE)) {
+  if (pk_converged(U, a, fa) || (U == 0 && form == AE_PK_LAPLACE)) {
     *p_out = z;
     return AE_OK;
   }
