@@ -105,8 +105,8 @@ static void run_speed(const compare_ctx *c, double speed, ae_compare_run *r, ae_
   size_t k = 0;
   if (!rc) {
     ae_error le;
+    ae_model_set_speed(m, r->U); /* the nonlinear run's speed (the model has the scenario's) */
     lin_ok = ae_linear_at_speed(m, r->U, NULL, pt, &le) == AE_OK;
-    ae_model_set_speed(m, r->U);
     if (lin_ok) k = critical_mode(pt);
     if (row) {
       row->linear_ok = lin_ok;

@@ -1,5 +1,7 @@
 /* aesim — linear analysis over a range of wind speeds: continuation of the equilibrium,
- * eigenvalues at each speed, mode tracking by continuity, critical speeds by Brent.
+ * eigenvalues at each speed, mode tracking by continuity, critical speeds by Brent's method
+ * and ends of the equilibrium branch by bisection (roots.h). Every analysis goes through
+ * ae_linear_at_speed, which restores the model's speed, so a sweep leaves it as it was.
  *
  * Tracking (not sorting by frequency): the eigenvalues at the new speed are assigned to the
  * modes of the previous speed by the smallest combined distance between the new eigenvalue
@@ -41,11 +43,10 @@ const char *ae_critical_type_name(ae_critical_type t) {
   return "unknown";
 }
 
-int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
-                       ae_error *err) {
+/* The analysis at the model's current speed U. */
+static int analyse(const ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
+                   ae_error *err) {
   size_t N = ae_model_nstates(m);
-  if (N > 64) return ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "%zu states: at most 64", N);
-  ae_model_set_speed(m, U);
   memset(pt, 0, sizeof *pt);
   pt->U = U;
   if (y_guess) memcpy(pt->y_eq, y_guess, N * sizeof(double));
@@ -63,6 +64,17 @@ int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_p
   int rc = ae_linear_jacobian(m, 0.0, pt->y_eq, A, err);
   if (!rc) rc = ae_linear_eigen(A, pt->n, pt->lambda, pt->V, err);
   free(A);
+  return rc;
+}
+
+int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
+                       ae_error *err) {
+  size_t N = ae_model_nstates(m);
+  if (N > 64) return ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "%zu states: at most 64", N);
+  double U_model = ae_model_params(m)->U;
+  ae_model_set_speed(m, U);
+  int rc = analyse(m, U, y_guess, pt, err);
+  ae_model_set_speed(m, U_model); /* the caller's model stays at its own speed */
   return rc;
 }
 
@@ -179,19 +191,22 @@ static int crossing_eval(void *ctx, double U, double *value, ae_error *err) {
   return AE_OK;
 }
 
-static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
-                            const double *y_guess, const ae_params *p) {
-  if (s->n_crit >= sizeof s->crit / sizeof s->crit[0]) return;
+/* The crossing of mode k's Re λ = 0 between speeds i − 1 and i, if one is found there (no
+ * equilibrium or no convergence inside the step: none is reported). Returns AE_OK, or
+ * AE_ERR_NOMEM. */
+static int locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
+                           const double *y_guess, const ae_params *p, ae_error *err) {
+  if (s->n_crit >= sizeof s->crit / sizeof s->crit[0]) return AE_OK;
   double complex l0 = s->lam[(i - 1) * s->n + k], l1 = s->lam[i * s->n + k];
   /* A complex pair crosses together: its member with Im > 0 reports it. Where the mode is
    * real at one end (coalescence or splitting within the step) only it crosses. */
   int real0 = cimag(l0) == 0, real1 = cimag(l1) == 0;
-  if (!real0 && !real1 && cimag(l1) < 0) return;
+  if (!real0 && !real1 && cimag(l1) < 0) return AE_OK;
   ae_linear_point *pt = malloc(sizeof *pt);
   crossing_fn *f = malloc(sizeof *f);
   if (!pt || !f) {
     free(pt); free(f);
-    return;
+    return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
   *f = (crossing_fn){.m = m, .y_guess = y_guess, .target = l0, .pt = pt};
   /* Reference eigenvector: the mode's shape at the bracket start, re-evaluated. */
@@ -241,6 +256,9 @@ static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
   }
   free(pt);
   free(f);
+  if (rc != AE_ERR_NOMEM) return AE_OK;
+  if (err) *err = e;
+  return rc;
 }
 
 /* Sign of det A = Π λ_k (a real eigenvalue through zero flips it). */
@@ -250,42 +268,72 @@ static int det_sign(const ae_linear_point *pt) {
   return creal(d) >= 0 ? 1 : -1;
 }
 
+/* "Still on the branch" at U (see locate_branch_end); y is the branch's last point. */
+typedef struct branch_fn {
+  ae_model *m;
+  ae_linear_point *pt;
+  double *y;
+  size_t N;
+  int sign0;
+  double theta_far;
+} branch_fn;
+
+static int branch_read(void *ctx, double U, ae_reading *rd, ae_error *err) {
+  branch_fn *b = ctx;
+  ae_error e;
+  int rc = ae_linear_at_speed(b->m, U, b->y, b->pt, &e);
+  if (rc == AE_ERR_NOMEM) {
+    if (err) *err = e;
+    return rc;
+  }
+  int on = rc == 0 && det_sign(b->pt) == b->sign0 &&
+           !(fabs(b->pt->y_eq[1] - b->theta_far) < fabs(b->pt->y_eq[1] - b->y[1]));
+  if (on) memcpy(b->y, b->pt->y_eq, b->N * sizeof *b->y);
+  *rd = (ae_reading){on ? AE_SIDE_NEG : AE_SIDE_POS, NAN};
+  return AE_OK;
+}
+
+/* The model's outputs at speed U, its own speed restored (α of an equilibrium at U). */
+static int outputs_at(ae_model *m, double U, const double *y, double *out, ae_error *err) {
+  double U_model = ae_model_params(m)->U;
+  ae_model_set_speed(m, U);
+  int rc = ae_model_outputs(m, 0.0, y, out, err);
+  ae_model_set_speed(m, U_model);
+  return rc;
+}
+
 /* The end of an equilibrium branch. With a mean incidence (or C_L0 ≠ 0) static divergence is
  * imperfect: the equilibrium continued from below either runs away (no equilibrium past
  * U_D for a linear moment) or turns back at a fold and the Newton iteration lands on another
  * branch (e.g. a stalled one). Either way the continued branch ends where a real eigenvalue
- * reaches zero. Bisection on "Newton, started from the last point of the branch, converges
- * to an equilibrium with the same sign of det A that is closer in θ to the branch than to
- * the other branch Newton found at U_b (theta_far; NaN when it found none)" brackets
- * that end. */
-static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const double *ya,
-                              double Ub, double theta_far, size_t N) {
-  if (s->n_crit >= sizeof s->crit / sizeof s->crit[0]) return;
+ * reaches zero. Bisection (the bracketing search with readings that have a side only) on
+ * "Newton, started from the last point of the branch, converges to an equilibrium with the
+ * same sign of det A that is closer in θ to the branch than to the other branch Newton
+ * found at U_b (theta_far; NaN when it found none)" brackets that end. Returns AE_OK, or
+ * AE_ERR_NOMEM. */
+static int locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const double *ya,
+                             double Ub, double theta_far, size_t N, ae_error *err) {
+  if (s->n_crit >= sizeof s->crit / sizeof s->crit[0]) return AE_OK;
   ae_linear_point *pt = malloc(sizeof *pt);
   double *y = malloc(N * sizeof *y);
   if (!pt || !y) {
     free(pt);
     free(y);
-    return;
+    return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
   memcpy(y, ya, N * sizeof *y);
   ae_error e;
-  int sign0 = ae_linear_at_speed(m, Ua, y, pt, &e) == 0 ? det_sign(pt) : 1;
-  double lo = Ua, hi = Ub;
-  for (int it = 0; it < 200 && hi - lo > 1e-10 * hi; it++) {
-    double mid = 0.5 * (lo + hi);
-    if (ae_linear_at_speed(m, mid, y, pt, &e) == 0 && det_sign(pt) == sign0 &&
-        !(fabs(pt->y_eq[1] - theta_far) < fabs(pt->y_eq[1] - y[1]))) {
-      lo = mid;
-      memcpy(y, pt->y_eq, N * sizeof *y);
-    } else {
-      hi = mid;
-    }
-  }
+  int rc = ae_linear_at_speed(m, Ua, y, pt, &e);
+  branch_fn f = {m, pt, y, N, rc == 0 ? det_sign(pt) : 1, theta_far};
+  ae_bracket br = {.neg = Ua, .pos = Ub, .fneg = NAN, .fpos = NAN, .last = AE_SIDE_NONE};
+  ae_bracket_end end;
+  if (rc != AE_ERR_NOMEM) rc = ae_bracket_illinois(branch_read, &f, &br, 1e-10, 200, &end, &e);
+  double lo = br.neg, hi = br.pos;
   ae_critical c = {.type = AE_CRIT_DIVERGENCE, .fold = 1, .U = 0.5 * (lo + hi),
                    .uncertainty = 0.5 * (hi - lo), .direction = 1, .amplitude_ratio = NAN};
   int report = 0;
-  if (ae_linear_at_speed(m, lo, y, pt, &e) == 0) {
+  if (rc != AE_ERR_NOMEM) rc = ae_linear_at_speed(m, lo, y, pt, &e);
+  if (rc == 0) {
     size_t j = 0;
     double best = INFINITY, largest = 0;
     for (size_t k = 0; k < pt->n; k++) {
@@ -299,8 +347,9 @@ static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const 
      * ended by the polar's range has an ordinary spectrum) ... */
     double out[64], alo, ahi;
     ae_polar_range(ae_model_polar(m), &alo, &ahi);
-    int at_edge = ae_model_noutputs(m) <= 64 && ae_model_outputs(m, 0.0, pt->y_eq, out, &e) == 0 &&
-                  fmin(fabs(out[1] - alo), fabs(out[1] - ahi)) < 1e-4 * (ahi - alo);
+    int orc = ae_model_noutputs(m) <= 64 ? outputs_at(m, lo, pt->y_eq, out, &e) : AE_ERR_INPUT;
+    int at_edge = orc == 0 && fmin(fabs(out[1] - alo), fabs(out[1] - ahi)) < 1e-4 * (ahi - alo);
+    if (orc == AE_ERR_NOMEM) rc = orc;
     /* ... or the equilibrium ran away (a moment linear in α: θ_eq → ∞ at U_D). */
     int runaway = fabs(pt->y_eq[1]) > 1.0 + 100.0 * fabs(ya[1]);
     if (best <= 1e-2 * largest || runaway) report = 1;
@@ -312,9 +361,12 @@ static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const 
     c.heave_fraction = heave_fraction(s, x, th);
     c.amplitude_ratio = cabs(th) > 0 ? cabs(x) / (cabs(th) * s->semichord) : INFINITY;
   }
-  if (report) s->crit[s->n_crit++] = c;
+  if (report && rc != AE_ERR_NOMEM) s->crit[s->n_crit++] = c;
   free(pt);
   free(y);
+  if (rc != AE_ERR_NOMEM) return AE_OK;
+  if (err) *err = e;
+  return rc;
 }
 
 static void label_modes(ae_linear_sweep *s, const ae_linear_point *pt, const size_t *perm) {
@@ -380,8 +432,9 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
       for (size_t k = 0; k < n; k++) s->lam[i * n + k] = NAN;
       s->theta_eq[i] = NAN;
       /* The branch ended between the previous speed and this one. */
-      if (consecutive) locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], NAN, N);
-      ae_model_set_speed(m, speeds[i]); /* the search moved the model's speed */
+      if (consecutive && (rc = locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], NAN,
+                                                 N, err)))
+        goto done;
       continue;
     }
     /* A jump of the equilibrium far larger than the branch's own drift: the continued branch
@@ -390,8 +443,9 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
       double jump = fabs(pt->y_eq[1] - y_guess[1]);
       double drift = prev2 >= 0 ? fabs(s->theta_eq[prev] - s->theta_eq[prev2]) : 0;
       if (jump > 0.05 && jump > 5 * drift) {
-        locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], pt->y_eq[1], N);
-        ae_model_set_speed(m, speeds[i]); /* pt still holds U_i's analysis */
+        if ((rc = locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], pt->y_eq[1], N,
+                                    err)))
+          goto done;
         jumped = 1;
       }
     }
@@ -428,15 +482,16 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
      * jump between equilibrium branches: the eigenvalues are not continuous there). */
     if (consecutive && !jumped) {
       double *yg = malloc(N * sizeof *yg);
-      for (size_t k = 0; yg && k < n; k++) {
+      if (!yg) rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+      for (size_t k = 0; !rc && k < n; k++) {
         double r0 = creal(s->lam[(i - 1) * n + k]), r1 = creal(s->lam[i * n + k]);
         if ((r0 < 0) != (r1 < 0)) {
           memcpy(yg, y_guess, N * sizeof *yg);
-          locate_crossing(s, m, i, k, yg, p);
+          rc = locate_crossing(s, m, i, k, yg, p, err);
         }
       }
       free(yg);
-      ae_model_set_speed(m, speeds[i]); /* the root-finding moved the model's speed */
+      if (rc) goto done;
     }
     prev2 = prev;
     prev = (long)i;

@@ -37,7 +37,10 @@ static void test_eigen_vs_quadratic(void) {
     const ae_params *p = ae_model_params(b.m);
     ae_linear_point *pt = malloc(sizeof *pt);
     ae_error err;
-    CHECK(ae_linear_at_speed(b.m, U, NULL, pt, &err) == 0, "linear analysis at one speed");
+    ae_model_set_speed(b.m, 1.0);
+    CHECK(ae_linear_at_speed(b.m, U, NULL, pt, &err) == 0 && ae_model_params(b.m)->U == 1.0,
+          "linear analysis at one speed, the model's own speed (1 m/s) restored");
+    ae_model_set_speed(b.m, U);
     double a = 0.5 * p->rho * p->area, c = p->chord, b1 = p->b1;
     double KL = p->lin_cl_alpha, CD = p->lin_cd0, KM = p->lin_cm_alpha;
     double M[4] = {p->m, -p->m * p->x_cg, -p->m * p->x_cg, p->J};
@@ -79,10 +82,12 @@ static ae_linear_sweep *sweep(built *b, double U0, double U1, size_t n) {
   for (size_t i = 0; i < n; i++) U[i] = U0 + (U1 - U0) * (double)i / (double)(n - 1);
   ae_linear_sweep *sw = NULL;
   ae_error err;
+  double U_model = ae_model_params(b->m)->U;
   if (ae_linear_sweep_run(b->m, U, n, &sw, &err)) {
     printf("FAIL sweep: %s\n", err.msg);
     exit(1);
   }
+  CHECK(ae_model_params(b->m)->U == U_model, "the sweep leaves the model at its own speed");
   free(U);
   return sw;
 }

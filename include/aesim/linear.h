@@ -48,7 +48,8 @@ typedef struct ae_linear_point {
   double complex V[64 * 64]; /* right eigenvectors, column k for lambda[k], row-major n×n */
 } ae_linear_point;
 
-/* Equilibrium by continuation from y_guess (may be NULL: the zero state), Jacobian, eigen. */
+/* Equilibrium by continuation from y_guess (may be NULL: the zero state), Jacobian, eigen,
+ * with the model at speed U; the model's own speed is restored before the call returns. */
 AE_API int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
                               ae_error *err);
 
@@ -81,7 +82,8 @@ typedef struct ae_critical {
 typedef struct ae_linear_sweep ae_linear_sweep;
 
 /* Run the analysis at speeds[0..n-1] (m/s, increasing), track the modes by continuity of
- * eigenvalues and eigenvectors, and locate every stability crossing by Brent's method. */
+ * eigenvalues and eigenvectors, and locate every stability crossing by Brent's method and
+ * every end of the equilibrium branch by bisection. The model's speed is left as it was. */
 AE_API int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds,
                                ae_linear_sweep **out, ae_error *err);
 AE_API void ae_linear_sweep_free(ae_linear_sweep *s);
