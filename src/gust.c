@@ -7,15 +7,13 @@
  * Appl. Mech. Rev. 44 (1991). */
 #include "aesim/gust.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdint.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
-#define GUST_CSV_MAX_LINE 4096
-#define GUST_CSV_MAX_ROWS 50000000L
+#include "csv.h"
+
+#define GUST_CSV_MAX_ROWS 50000000 /* a gust record's rows: 1.2 GB of doubles */
 
 /* One turbulence component: w(ξ) = Σ amp_k cos(Om_k ξ + ph_k). */
 typedef struct harmonics {
@@ -175,159 +173,47 @@ static int turbulence_create(const ae_params *p, ae_gust *g, ae_error *err) {
 
 /* ---------------------------------------------------------------- CSV time series */
 
-typedef struct csv_reader {
-  const char *path;
-  int line;
-  size_t cap;
-  ae_gust *g;
-} csv_reader;
+static const char *const gust_cols[3] = {"time_s", "w_g", "u_g"};
 
-static const char *const CSV_COLS[3] = {"time_s", "w_g", "u_g"};
+static const ae_csv_format gust_csv = {
+    .what = "gust file", .columns = gust_cols, .n_required = 2, .n_columns = 3,
+    .header_note = "time in s, gust velocities in m/s", .min_rows = 2,
+    .max_rows = GUST_CSV_MAX_ROWS};
 
-static int csv_push(csv_reader *r, const double v[3]) {
-  ae_gust *g = r->g;
-  if (g->n_rows == r->cap) {
-    size_t cap = r->cap ? 2 * r->cap : 256;
-    double *t = realloc(g->t_s, cap * sizeof *t);
-    if (!t) return -1;
-    g->t_s = t;
-    double *w = realloc(g->w_s, cap * sizeof *w);
-    if (!w) return -1;
-    g->w_s = w;
-    double *u = realloc(g->u_s, cap * sizeof *u);
-    if (!u) return -1;
-    g->u_s = u;
-    r->cap = cap;
-  }
-  g->t_s[g->n_rows] = v[0];
-  g->w_s[g->n_rows] = v[1];
-  g->u_s[g->n_rows] = v[2];
-  g->n_rows++;
-  return 0;
-}
-
-/* Strip the newline, a CR and blanks at the end; skip a UTF-8 BOM on line 1. */
-static char *csv_clean(char *s, int line) {
-  if (line == 1 && !strncmp(s, "\xEF\xBB\xBF", 3)) s += 3;
-  size_t n = strlen(s);
-  while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ' || s[n - 1] == '\t'))
-    s[--n] = '\0';
-  while (*s == ' ' || *s == '\t') s++;
-  return s;
-}
-
-static int csv_header(csv_reader *r, const char *s, ae_error *err) {
-  if (!strcmp(s, "time_s,w_g")) return AE_OK;
-  if (!strcmp(s, "time_s,w_g,u_g")) {
-    r->g->has_u = 1;
-    return AE_OK;
-  }
-  const char *col = strncmp(s, "time_s", 6) ? "time_s" : (strncmp(s, "time_s,w_g", 10) ? "w_g" : "u_g");
-  return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, col,
-                      "header is '%.60s'; expected exactly 'time_s,w_g' or 'time_s,w_g,u_g' "
-                      "(time in s, gust velocities in m/s)", s);
-}
-
-/* One data row: exactly 2 (or 3) finite numbers. */
-static int csv_row(csv_reader *r, char *s, double v[3], ae_error *err) {
-  int ncol = r->g->has_u ? 3 : 2, count = 0;
-  v[2] = 0.0;
-  for (char *field = s;; count++) {
-    char *comma = strchr(field, ',');
-    if (comma) *comma = '\0';
-    if (count >= ncol)
-      return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "",
-                          "row has more than %d fields; expected %s", ncol,
-                          ncol == 2 ? "time_s,w_g" : "time_s,w_g,u_g");
-    const char *key = CSV_COLS[count];
-    while (*field == ' ' || *field == '\t') field++;
-    char *end;
-    errno = 0;
-    double d = strtod(field, &end);
-    while (*end == ' ' || *end == '\t') end++;
-    if (end == field || *end || errno == ERANGE || !isfinite(d))
-      return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, key,
-                          "%s = '%.40s' is not a finite number; expected a decimal number "
-                          "such as 0.25", key, field);
-    v[count] = d;
-    if (!comma) break;
-    field = comma + 1;
-  }
-  if (count + 1 != ncol)
-    return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, CSV_COLS[count + 1],
-                        "row has %d field%s; expected %d (%s)", count + 1, count ? "s" : "",
-                        ncol, ncol == 2 ? "time_s,w_g" : "time_s,w_g,u_g");
-  ae_gust *g = r->g;
-  if (g->n_rows > 0 && !(v[0] > g->t_s[g->n_rows - 1]))
-    return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "time_s",
-                        "time_s = %.17g does not increase (previous row: %.17g); expected "
-                        "strictly increasing times", v[0], g->t_s[g->n_rows - 1]);
-  return AE_OK;
-}
-
-static int csv_lines(csv_reader *r, FILE *f, ae_error *err) {
-  char buf[GUST_CSV_MAX_LINE + 2];
-  int have_header = 0;
-  while (fgets(buf, sizeof buf, f)) {
-    r->line++;
-    size_t len = strlen(buf);
-    if (len == sizeof buf - 1 && buf[len - 1] != '\n')
-      return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "",
-                          "line is longer than %d characters; expected a short CSV row",
-                          GUST_CSV_MAX_LINE);
-    char *s = csv_clean(buf, r->line);
-    if (!*s || *s == '#') continue;
-    int rc;
-    if (!have_header) {
-      if ((rc = csv_header(r, s, err))) return rc;
-      have_header = 1;
-      continue;
-    }
-    double v[3];
-    if ((rc = csv_row(r, s, v, err))) return rc;
-    if ((long)r->g->n_rows >= GUST_CSV_MAX_ROWS)
-      return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "",
-                          "more than %ld rows; expected a shorter series", GUST_CSV_MAX_ROWS);
-    if (csv_push(r, v)) return ae_error_set(err, AE_ERR_NOMEM, r->path, r->line, "", "out of memory");
-  }
-  if (ferror(f))
-    return ae_error_set(err, AE_ERR_IO, r->path, r->line, "", "cannot read the gust file: %s",
-                        strerror(errno));
-  if (!have_header)
-    return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "time_s",
-                        "no header found (the file is empty or only comments); expected "
-                        "'time_s,w_g' or 'time_s,w_g,u_g'");
-  return AE_OK;
-}
-
-/* The series must cover the run: first time <= 0, last >= t_end. */
-static int csv_coverage(const csv_reader *r, double t_end, ae_error *err) {
-  const ae_gust *g = r->g;
-  if (g->n_rows < 2)
-    return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "time_s",
-                        "the series has %zu data row%s; expected at least 2", g->n_rows,
-                        g->n_rows == 1 ? "" : "s");
-  if (g->t_s[0] > 0)
-    return ae_error_set(err, AE_ERR_INPUT, r->path, 0, "time_s",
+/* Strictly increasing times, and a series that covers the run: first time <= 0, last >=
+ * t_end. */
+static int file_check(const char *path, const ae_csv_table *t, double t_end, ae_error *err) {
+  const double *ts = t->col[0];
+  for (size_t i = 1; i < t->n_rows; i++)
+    if (!(ts[i] > ts[i - 1]))
+      return ae_error_set(err, AE_ERR_INPUT, path, t->line[i], "time_s",
+                          "time_s = %.17g does not increase (previous row: %.17g); expected "
+                          "strictly increasing times", ts[i], ts[i - 1]);
+  if (ts[0] > 0)
+    return ae_error_set(err, AE_ERR_INPUT, path, 0, "time_s",
                         "the series starts at time_s = %g s; expected it to start at or "
-                        "before t = 0 (add a row at 0)", g->t_s[0]);
-  if (g->t_s[g->n_rows - 1] < t_end)
-    return ae_error_set(err, AE_ERR_INPUT, r->path, 0, "time_s",
+                        "before t = 0 (add a row at 0)", ts[0]);
+  if (ts[t->n_rows - 1] < t_end)
+    return ae_error_set(err, AE_ERR_INPUT, path, 0, "time_s",
                         "the series ends at time_s = %g s, before the run's t_end = %g s; "
                         "expected it to cover the run (add rows up to t_end)",
-                        g->t_s[g->n_rows - 1], t_end);
+                        ts[t->n_rows - 1], t_end);
   return AE_OK;
 }
 
 static int file_create(const ae_params *p, ae_gust *g, ae_error *err) {
-  FILE *f = fopen(p->gust_file, "r");
-  if (!f)
-    return ae_error_set(err, AE_ERR_IO, p->gust_file, 0, "", "cannot open the gust file: %s",
-                        strerror(errno));
-  csv_reader r = {p->gust_file, 0, 0, g};
-  int rc = csv_lines(&r, f, err);
-  fclose(f);
-  if (!rc) rc = csv_coverage(&r, p->t_end, err);
+  ae_csv_table t;
+  int rc = ae_csv_read(p->gust_file, &gust_csv, &t, err);
+  if (!rc) rc = file_check(p->gust_file, &t, p->t_end, err);
+  if (!rc) { /* the table's columns become the series; u_g is 0 where the file has none */
+    g->n_rows = t.n_rows;
+    g->has_u = t.n_cols == 3;
+    g->t_s = t.col[0], g->w_s = t.col[1], g->u_s = t.col[2];
+    t.col[0] = t.col[1] = t.col[2] = NULL;
+    if (!g->has_u && !(g->u_s = calloc(g->n_rows, sizeof *g->u_s)))
+      rc = ae_error_set(err, AE_ERR_NOMEM, p->gust_file, 0, "", "out of memory");
+  }
+  ae_csv_free(&t);
   return rc;
 }
 

@@ -1,6 +1,7 @@
 aesim_sources = files(
   'error.c',
   'roots.c',
+  'csv.c',
   'polar.c',
   'h5out.c',
   'scenario.c',

@@ -19,21 +19,20 @@
  *          aeroelastic non-linear oscillator", Q. J. Mech. Appl. Math. 17, 225–239, 1964. */
 #include "aesim/polar.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "csv.h"
+
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
 /* CSV limits: anything beyond them is refused with a message, never read unboundedly. */
 #define CSV_MAX_BYTES ((size_t)16 << 20)
-#define CSV_MAX_LINE 4096
 #define CSV_MAX_ROWS 100000
-#define CSV_FIELD_MAX 128
 
 /* A table is periodic when it runs from −180° to +180° within this tolerance, and its end
  * rows must then agree within END_TOL. */
@@ -84,22 +83,6 @@ struct ae_polar {
 /* Small helpers                                                                         */
 
 static int sign_of(double v) { return (v > 0) - (v < 0); }
-
-/* Copy at most 60 bytes of s for a message, with non-printable bytes shown as '?', so
- * binary junk cannot garble the error text. */
-static void printable(char *dst, size_t size, const char *s, size_t len) {
-  size_t k = 0, max = size - 4;
-  if (max > 60) max = 60;
-  for (size_t i = 0; i < len && k < max; i++) {
-    unsigned char ch = (unsigned char)s[i];
-    dst[k++] = (ch >= 0x20 && ch < 0x7f) ? (char)ch : '?';
-  }
-  if (len > max) {
-    memcpy(dst + k, "...", 3);
-    k += 3;
-  }
-  dst[k] = '\0';
-}
 
 static const char *base_name(const char *path) {
   const char *slash = strrchr(path, '/');
@@ -465,248 +448,40 @@ static int table_finish(ae_polar *p, ae_interp interp, ae_extend extend, const o
 }
 
 /* ------------------------------------------------------------------------------------ */
-/* CSV reading                                                                           */
-
-typedef struct rows {
-  size_t n, cap;
-  double *v[4]; /* alpha_deg, cl, cd, cm */
-  int *line;
-} rows;
+/* CSV reading (csv.h)                                                                   */
 
 static const char *const csv_cols[4] = {"alpha_deg", "cl", "cd", "cm"};
 
-static void rows_free(rows *r) {
-  for (int k = 0; k < 4; k++) free(r->v[k]);
-  free(r->line);
-}
+static const ae_csv_format polar_csv = {
+    .what = "polar file", .columns = csv_cols, .n_required = 3, .n_columns = 4,
+    .header_note = "alpha in degrees", .min_rows = 2, .max_rows = CSV_MAX_ROWS,
+    .max_bytes = CSV_MAX_BYTES};
 
-static int rows_push(rows *r, const double v[4], int line) {
-  if (r->n == r->cap) {
-    size_t cap = r->cap ? 2 * r->cap : 64;
-    for (int k = 0; k < 4; k++) {
-      double *nv = realloc(r->v[k], cap * sizeof *nv);
-      if (!nv) return -1;
-      r->v[k] = nv;
-    }
-    int *nl = realloc(r->line, cap * sizeof *nl);
-    if (!nl) return -1;
-    r->line = nl;
-    r->cap = cap;
-  }
-  for (int k = 0; k < 4; k++) r->v[k][r->n] = v[k];
-  r->line[r->n++] = line;
-  return 0;
-}
-
-/* Whole file into memory (at most CSV_MAX_BYTES), NUL-terminated. */
-static int read_file(const char *path, char **data, size_t *len, ae_error *err) {
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    return ae_error_set(err, AE_ERR_IO, path, 0, "", "cannot open the polar file: %s",
-                        strerror(errno));
-  size_t cap = 1 << 16, n = 0;
-  char *buf = malloc(cap + 1);
-  int rc = buf ? 0 : ae_error_set(err, AE_ERR_NOMEM, path, 0, "", "out of memory");
-  while (!rc) {
-    n += fread(buf + n, 1, cap - n, f);
-    if (ferror(f)) {
-      rc = ae_error_set(err, AE_ERR_IO, path, 0, "", "cannot read the polar file: %s",
-                        strerror(errno));
-    } else if (n < cap) {
-      break; /* end of file */
-    } else if (cap >= CSV_MAX_BYTES) {
-      rc = ae_error_set(err, AE_ERR_INPUT, path, 0, "",
-                        "file is larger than %zu MiB; expected a polar CSV of at most %d rows",
-                        CSV_MAX_BYTES >> 20, CSV_MAX_ROWS);
-    } else {
-      char *nb = realloc(buf, 2 * cap + 1);
-      if (!nb) rc = ae_error_set(err, AE_ERR_NOMEM, path, 0, "", "out of memory");
-      else { buf = nb; cap *= 2; }
-    }
-  }
-  fclose(f);
-  if (rc) {
-    free(buf);
-    return rc;
-  }
-  buf[n] = '\0';
-  *data = buf;
-  *len = n;
-  return 0;
-}
-
-typedef struct cursor {
-  const char *p, *end;
-  int line;
-} cursor;
-
-/* Next line without its newline and with trailing CR/blanks trimmed; 0 at the end. */
-static int next_line(cursor *c, const char **s, size_t *len) {
-  if (c->p >= c->end) return 0;
-  const char *b = c->p, *e = memchr(b, '\n', (size_t)(c->end - b));
-  c->p = e ? e + 1 : c->end;
-  if (!e) e = c->end;
-  if (++c->line == 1 && e - b >= 3 && memcmp(b, "\xEF\xBB\xBF", 3) == 0) b += 3; /* BOM */
-  while (e > b && (e[-1] == '\r' || e[-1] == ' ' || e[-1] == '\t')) e--;
-  *s = b;
-  *len = (size_t)(e - b);
-  return 1;
-}
-
-static int is_blank_or_comment(const char *s, size_t len) {
-  size_t i = 0;
-  while (i < len && (s[i] == ' ' || s[i] == '\t')) i++;
-  return i == len || s[i] == '#';
-}
-
-/* Returns the column count (3 or 4) of a valid header, or fills err. */
-static int parse_header(const char *path, int line, const char *s, size_t len, int *ncol,
-                        ae_error *err) {
-  static const char h3[] = "alpha_deg,cl,cd", h4[] = "alpha_deg,cl,cd,cm";
-  if (len == sizeof h3 - 1 && memcmp(s, h3, len) == 0) { *ncol = 3; return 0; }
-  if (len == sizeof h4 - 1 && memcmp(s, h4, len) == 0) { *ncol = 4; return 0; }
-  /* name the first column that differs, to point at the mistake */
-  size_t i = 0;
-  int col = 0;
-  while (col < 4) {
-    size_t w = strlen(csv_cols[col]);
-    if (len - i < w || memcmp(s + i, csv_cols[col], w) != 0) break;
-    if (len - i > w && s[i + w] != ',') break; /* e.g. "alpha_degs" */
-    i += w;
-    col++;
-    if (i == len) break; /* the header stops: the next column is missing */
-    i++;                 /* the comma */
-  }
-  char shown[64];
-  printable(shown, sizeof shown, s, len);
-  return ae_error_set(err, AE_ERR_INPUT, path, line, col < 4 ? csv_cols[col] : "",
-                      "header is '%s'; expected exactly 'alpha_deg,cl,cd' or "
-                      "'alpha_deg,cl,cd,cm' (alpha in degrees)", shown);
-}
-
-/* One numeric field: surrounding blanks allowed, the rest must be a number (strtod). */
-static int parse_field(const char *path, int line, const char *key, const char *s,
-                       size_t len, double *v, ae_error *err) {
-  while (len > 0 && (*s == ' ' || *s == '\t')) { s++; len--; }
-  while (len > 0 && (s[len - 1] == ' ' || s[len - 1] == '\t')) len--;
-  if (len == 0)
-    return ae_error_set(err, AE_ERR_INPUT, path, line, key,
-                        "%s is empty; expected a number", key);
-  char buf[CSV_FIELD_MAX], shown[64];
-  printable(shown, sizeof shown, s, len);
-  if (len >= sizeof buf)
-    return ae_error_set(err, AE_ERR_INPUT, path, line, key,
-                        "%s = '%s' is too long; expected a number", key, shown);
-  memcpy(buf, s, len);
-  buf[len] = '\0';
-  char *end = NULL;
-  *v = strtod(buf, &end);
-  if (end != buf + len)
-    return ae_error_set(err, AE_ERR_INPUT, path, line, key,
-                        "%s = '%s' is not a number; expected a decimal number such as 0.25",
-                        key, shown);
-  return 0;
-}
-
-/* Split a data line into exactly ncol numbers. */
-static int parse_data(const char *path, int line, const char *s, size_t len, int ncol,
-                      double v[4], ae_error *err) {
-  const char *field[4];
-  size_t flen[4];
-  int count = 0;
-  const char *b = s, *end = s + len;
-  for (;;) {
-    const char *comma = memchr(b, ',', (size_t)(end - b));
-    const char *e = comma ? comma : end;
-    if (count < 4) { field[count] = b; flen[count] = (size_t)(e - b); }
-    count++;
-    if (!comma) break;
-    b = comma + 1;
-  }
-  if (count != ncol)
-    return ae_error_set(err, AE_ERR_INPUT, path, line, count < ncol ? csv_cols[count] : "",
-                        "row has %d field%s; expected %d (%s)", count, count == 1 ? "" : "s",
-                        ncol, ncol == 3 ? "alpha_deg,cl,cd" : "alpha_deg,cl,cd,cm");
-  v[3] = 0.0;
-  for (int k = 0; k < ncol; k++) {
-    int rc = parse_field(path, line, csv_cols[k], field[k], flen[k], &v[k], err);
-    if (rc) return rc;
-  }
-  return 0;
-}
-
-/* Line checks that protect the parser: length and NUL bytes. */
-static int check_line(const char *path, int line, const char *s, size_t len, ae_error *err) {
-  if (len > CSV_MAX_LINE)
-    return ae_error_set(err, AE_ERR_INPUT, path, line, "",
-                        "line is longer than %d characters; expected a short CSV row",
-                        CSV_MAX_LINE);
-  if (memchr(s, '\0', len))
-    return ae_error_set(err, AE_ERR_INPUT, path, line, "",
-                        "line contains a NUL byte; expected a text CSV file");
-  return 0;
-}
-
-static int parse_csv(const char *path, const char *data, size_t size, rows *r, int *ncol,
-                     int *header_line, ae_error *err) {
-  cursor c = {data, data + size, 0};
-  const char *s;
-  size_t len;
-  *ncol = 0;
-  while (next_line(&c, &s, &len)) {
-    int rc = check_line(path, c.line, s, len, err);
-    if (rc) return rc;
-    if (is_blank_or_comment(s, len)) continue;
-    if (*ncol == 0) {
-      *header_line = c.line;
-      rc = parse_header(path, c.line, s, len, ncol, err);
-      if (rc) return rc;
-      continue;
-    }
-    double v[4];
-    rc = parse_data(path, c.line, s, len, *ncol, v, err);
-    if (rc) return rc;
-    if (r->n >= CSV_MAX_ROWS)
-      return ae_error_set(err, AE_ERR_INPUT, path, c.line, "",
-                          "more than %d data rows; expected a smaller table", CSV_MAX_ROWS);
-    if (rows_push(r, v, c.line))
-      return ae_error_set(err, AE_ERR_NOMEM, path, c.line, "", "out of memory");
-  }
-  if (*ncol == 0)
-    return ae_error_set(err, AE_ERR_INPUT, path, c.line, "alpha_deg",
-                        "no header found (the file is empty or only comments); expected the "
-                        "header 'alpha_deg,cl,cd' or 'alpha_deg,cl,cd,cm'");
-  if (r->n < 2)
-    return ae_error_set(err, AE_ERR_INPUT, path, r->n ? r->line[r->n - 1] : *header_line,
-                        "alpha_deg", "the table has %zu data row%s; expected at least 2",
-                        r->n, r->n == 1 ? "" : "s");
-  return 0;
-}
-
-static int table_from_rows(const char *path, const rows *r, int has_cm, ae_interp interp,
-                           ae_extend extend, ae_polar **out, ae_error *err) {
-  origin o = {path, r->line, "alpha_deg", "deg", 180.0};
-  const double *cols[NCOL] = {r->v[1], r->v[2], has_cm ? r->v[3] : NULL};
+static int table_from_csv(const char *path, const ae_csv_table *t, ae_interp interp,
+                          ae_extend extend, ae_polar **out, ae_error *err) {
+  int has_cm = t->n_cols == 4;
+  origin o = {path, t->line, "alpha_deg", "deg", 180.0};
+  const double *cols[NCOL] = {t->col[1], t->col[2], has_cm ? t->col[3] : NULL};
   int periodic = 0;
-  int rc = validate_rows(&o, r->v[0], cols, r->n, err);
-  if (!rc) rc = check_periodic(&o, r->v[0], cols, r->n, &periodic, err);
+  int rc = validate_rows(&o, t->col[0], cols, t->n_rows, err);
+  if (!rc) rc = check_periodic(&o, t->col[0], cols, t->n_rows, &periodic, err);
   if (rc) return rc;
-  ae_polar *p = table_alloc(r->n, base_name(path), path);
+  ae_polar *p = table_alloc(t->n_rows, base_name(path), path);
   if (!p) return ae_error_set(err, AE_ERR_NOMEM, path, 0, "", "out of memory");
   p->periodic = periodic;
   p->has_cm = has_cm;
-  for (size_t i = 0; i < r->n; i++) {
-    p->x[i] = r->v[0][i] * DEG;
+  for (size_t i = 0; i < t->n_rows; i++) {
+    p->x[i] = t->col[0][i] * DEG;
     if (i > 0 && !(p->x[i] > p->x[i - 1])) {
       free(p);
       return row_error(&o, i, "alpha_deg", err,
                        "alpha_deg = %.17g is too close to the previous row's %.17g to stay "
-                       "increasing in radians; expected distinct angles", r->v[0][i],
-                       r->v[0][i - 1]);
+                       "increasing in radians; expected distinct angles", t->col[0][i],
+                       t->col[0][i - 1]);
     }
-    p->y[COL_CL][i] = r->v[1][i];
-    p->y[COL_CD][i] = r->v[2][i];
-    p->y[COL_CM][i] = has_cm ? r->v[3][i] : 0.0;
+    p->y[COL_CL][i] = t->col[1][i];
+    p->y[COL_CD][i] = t->col[2][i];
+    p->y[COL_CM][i] = has_cm ? t->col[3][i] : 0.0;
   }
   return table_finish(p, interp, extend, &o, out, err);
 }
@@ -719,16 +494,10 @@ int ae_polar_load_csv(const char *path, ae_interp interp, ae_extend extend, ae_p
   *out = NULL;
   int rc = check_modes(path, interp, extend, err);
   if (rc) return rc;
-  char *data = NULL;
-  size_t size = 0;
-  rc = read_file(path, &data, &size, err);
-  if (rc) return rc;
-  rows r = {0};
-  int ncol = 0, header_line = 0;
-  rc = parse_csv(path, data, size, &r, &ncol, &header_line, err);
-  free(data);
-  if (!rc) rc = table_from_rows(path, &r, ncol == 4, interp, extend, out, err);
-  rows_free(&r);
+  ae_csv_table t;
+  rc = ae_csv_read(path, &polar_csv, &t, err);
+  if (!rc) rc = table_from_csv(path, &t, interp, extend, out, err);
+  ae_csv_free(&t);
   return rc;
 }
 

@@ -306,16 +306,20 @@ static void csv_bad(const char *name, const char *content, int line, const char 
 static void test_csv_errors(void) {
   csv_bad("header.csv", "# comment\ntime,w_g\n0,0\n1,0\n", 2, "time_s", "header is 'time,w_g'");
   csv_bad("header2.csv", "time_s,wg\n0,0\n1,0\n", 1, "w_g", "header is");
-  csv_bad("number.csv", "time_s,w_g\n0,0\n0.5,0.1\n0.7,abc\n1,0\n", 4, "w_g", "not a finite number");
-  csv_bad("nan.csv", "time_s,w_g,u_g\n0,0,0\n0.5,0.1,nan\n1,0,0\n", 3, "u_g", "not a finite number");
+  csv_bad("number.csv", "time_s,w_g\n0,0\n0.5,0.1\n0.7,abc\n1,0\n", 4, "w_g", "'abc' is not a number");
+  csv_bad("nan.csv", "time_s,w_g,u_g\n0,0,0\n0.5,0.1,nan\n1,0,0\n", 3, "u_g", "u_g = nan is not finite");
   csv_bad("order.csv", "time_s,w_g\n0,0\n0.5,0.1\n0.6,0.1\n0.6,0.2\n1,0\n", 5, "time_s", "does not increase");
   csv_bad("fields.csv", "time_s,w_g,u_g\n0,0,0\n0.5,0.1\n1,0,0\n", 3, "u_g", "row has 2 fields");
-  csv_bad("fields2.csv", "time_s,w_g\n0,0\n0.5,0.1,7\n1,0\n", 3, "", "more than 2 fields");
-  csv_bad("empty_field.csv", "time_s,w_g\n0,\n1,0\n", 2, "w_g", "not a finite number");
+  csv_bad("fields2.csv", "time_s,w_g\n0,0\n0.5,0.1,7\n1,0\n", 3, "", "row has 3 fields; expected 2");
+  csv_bad("empty_field.csv", "time_s,w_g\n0,\n1,0\n", 2, "w_g", "w_g is empty");
   csv_bad("late.csv", "time_s,w_g\n0.5,0\n1,0\n", 0, "time_s", "starts at time_s = 0.5");
   csv_bad("short.csv", "time_s,w_g\n0,0\n0.9,0\n", 0, "time_s", "before the run's t_end");
   csv_bad("one.csv", "time_s,w_g\n0,0\n", 2, "time_s", "at least 2");
   csv_bad("nothing.csv", "# only a comment\n\n", 2, "time_s", "no header");
+  static char long_line[5000]; /* a 4984-character third line */
+  memset(long_line, '1', sizeof long_line - 1);
+  memcpy(long_line, "time_s,w_g\n0,0\n", 15);
+  csv_bad("long.csv", long_line, 3, "", "longer than 4096 characters");
   /* A missing file is refused by the scenario, at the key's line. */
   ae_scenario *s = NULL;
   ae_error err;

@@ -583,6 +583,8 @@ static void test_bad_csv(const char *dir) {
        AE_ERR_INPUT, 4, "cd", "expected exactly"},
       {"header with unknown 5th column", "alpha_deg,cl,cd,cm,x\n0,0,0.01,0\n", 0, AE_ERR_INPUT,
        1, "", "expected exactly"},
+      {"header with a trailing comma", "alpha_deg,cl,cd,\n0,0,0.01\n1,0.1,0.01\n", 0,
+       AE_ERR_INPUT, 1, "cm", "expected exactly"},
       {"non-numeric", "alpha_deg,cl,cd\n0,0,0.01\n1,abc,0.01\n", 0, AE_ERR_INPUT, 3, "cl",
        "'abc' is not a number; expected a decimal number"},
       {"trailing junk in a number", "alpha_deg,cl,cd\n0,0,0.01\n1,0.1,0.01x\n", 0, AE_ERR_INPUT,
