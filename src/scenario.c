@@ -714,6 +714,27 @@ static int resolve_structure(ae_scenario *s, const alt_values *alt, ae_error *er
   return AE_OK;
 }
 
+/* The data file of [section] file = path (path[size], edited in place): a relative path is
+ * made relative to the scenario file's directory, and the file must exist (its content is
+ * checked when it is read, csv.c). columns names the CSV's columns for the message. */
+static int resolve_data_file(const ae_scenario *s, ae_error *err, const char *section,
+                             char *path, size_t size, const char *columns) {
+  if (path[0] != '/' && s->base_dir[0]) {
+    char resolved[1024];
+    int n = snprintf(resolved, sizeof resolved, "%s/%s", s->base_dir, path);
+    if (n < 0 || (size_t)n >= sizeof resolved || (size_t)n >= size)
+      return key_error(s, err, section, "file", "path too long");
+    memcpy(path, resolved, (size_t)n + 1);
+  }
+  struct stat st;
+  errno = 0;
+  if (stat(path, &st) || !S_ISREG(st.st_mode))
+    return key_error(s, err, section, "file", "%s file '%s' not found (%s): expected a CSV "
+                     "file %s, relative to the scenario's directory", section, path,
+                     errno ? strerror(errno) : "not a regular file", columns);
+  return AE_OK;
+}
+
 static int resolve_polar(ae_scenario *s, ae_error *err) {
   ae_params *p = &s->p;
   static const char *const lin_keys[] = {"cl0", "cl_alpha", "cd0", "cd2", "cm0", "cm_alpha", NULL};
@@ -731,20 +752,8 @@ static int resolve_polar(ae_scenario *s, ae_error *err) {
   if (p->polar_model != AE_POLAR_TABLE) return AE_OK;
   int rc = require(s, err, "polar", "file", "model = table needs a CSV polar file");
   if (rc) return rc;
-  /* Relative paths are relative to the scenario file's directory. */
-  char resolved[sizeof p->polar_file];
-  if (p->polar_file[0] != '/' && s->base_dir[0]) {
-    int n = snprintf(resolved, sizeof resolved, "%s/%s", s->base_dir, p->polar_file);
-    if (n < 0 || (size_t)n >= sizeof resolved)
-      return key_error(s, err, "polar", "file", "path too long");
-    memcpy(p->polar_file, resolved, sizeof resolved);
-  }
-  struct stat st;
-  if (stat(p->polar_file, &st) || !S_ISREG(st.st_mode))
-    return key_error(s, err, "polar", "file", "polar file '%s' not found (%s): expected a CSV "
-                     "file alpha_deg,cl,cd[,cm], relative to the scenario's directory",
-                     p->polar_file, errno ? strerror(errno) : "not a regular file");
-  return AE_OK;
+  return resolve_data_file(s, err, "polar", p->polar_file, sizeof p->polar_file,
+                           "alpha_deg,cl,cd[,cm]");
 }
 
 static int section_given(const ae_scenario *s, const char *section) {
@@ -883,20 +892,7 @@ static int resolve_gust_file(ae_scenario *s, ae_error *err) {
   ae_params *p = &s->p;
   int rc = require(s, err, "gust", "file", "type = file needs a CSV file time_s,w_g[,u_g]");
   if (rc) return rc;
-  char resolved[sizeof p->gust_file];
-  if (p->gust_file[0] != '/' && s->base_dir[0]) {
-    int n = snprintf(resolved, sizeof resolved, "%s/%s", s->base_dir, p->gust_file);
-    if (n < 0 || (size_t)n >= sizeof resolved)
-      return key_error(s, err, "gust", "file", "path too long");
-    memcpy(p->gust_file, resolved, sizeof resolved);
-  }
-  struct stat st;
-  errno = 0;
-  if (stat(p->gust_file, &st) || !S_ISREG(st.st_mode))
-    return key_error(s, err, "gust", "file", "gust file '%s' not found (%s): expected a CSV "
-                     "file time_s,w_g[,u_g], relative to the scenario's directory",
-                     p->gust_file, errno ? strerror(errno) : "not a regular file");
-  return AE_OK;
+  return resolve_data_file(s, err, "gust", p->gust_file, sizeof p->gust_file, "time_s,w_g[,u_g]");
 }
 
 /* [gust]: the keys of the chosen type only; what each type needs. */
