@@ -10,17 +10,11 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "aesim/model.h"
 #include "aesim/run.h"
 #include "aesim/scenario.h"
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "../src/clock.h" /* the library's monotonic clock (the benchmark links its objects) */
 
 /* The baseline: quasi-steady 2-dof RHS written out by hand (DESIGN.md), linear polar. */
 static void baseline_rhs(const double *y, double *f, double U) {
@@ -58,20 +52,20 @@ int main(int argc, char **argv) {
   }
   const long n = 2000000;
   double y[8] = {0.001, 0.02, 0.01, 0.1, 0, 0}, f[8], sink = 0;
-  double t0 = now();
+  double t0 = ae_clock_seconds();
   for (long i = 0; i < n; i++) {
     y[1] = 0.02 + 1e-9 * (double)(i & 1023);
     ae_model_rhs(m, 0.0, y, f, &err);
     sink += f[3];
   }
-  double t_model = (now() - t0) / (double)n;
-  t0 = now();
+  double t_model = (ae_clock_seconds() - t0) / (double)n;
+  t0 = ae_clock_seconds();
   for (long i = 0; i < n; i++) {
     y[1] = 0.02 + 1e-9 * (double)(i & 1023);
     baseline_rhs(y, f, 10.0);
     sink += f[3];
   }
-  double t_base = (now() - t0) / (double)n;
+  double t_base = (ae_clock_seconds() - t0) / (double)n;
   printf("RHS: aesim model %.1f ns/call, hand-written baseline %.1f ns/call, ratio %.2f (checksum %g)\n",
          1e9 * t_model, 1e9 * t_base, t_model / t_base, sink);
   ae_model_free(m);

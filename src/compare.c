@@ -6,19 +6,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "aesim/h5out.h"
 #include "aesim/linear.h"
 #include "aesim/model.h"
 #include "aesim/parallel.h"
+#include "clock.h"
 #include "roots.h"
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* What every job reads (never writes). */
 typedef struct compare_ctx {
@@ -303,7 +297,7 @@ static int check_options(const ae_scenario *s, const ae_compare_options *o, ae_e
 int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
                        ae_compare_result **out, ae_error *err) {
   *out = NULL;
-  double t0 = now_seconds();
+  double t0 = ae_clock_seconds();
   int rc = check_options(s, o, err);
   if (rc) return rc;
   const ae_params *p = ae_scenario_params(s);
@@ -341,7 +335,7 @@ int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
   if (!rc) {
     res->relative_difference =
         (res->nonlinear_flutter_speed - res->linear_flutter_speed) / res->linear_flutter_speed;
-    res->wall_seconds = now_seconds() - t0;
+    res->wall_seconds = ae_clock_seconds() - t0;
   }
   ae_polar_free(polar);
   if (rc) {

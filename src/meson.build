@@ -1,5 +1,6 @@
 aesim_sources = files(
   'error.c',
+  'clock.c',
   'roots.c',
   'csv.c',
   'polar.c',

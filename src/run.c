@@ -5,17 +5,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "aesim/events.h"
 #include "aesim/h5out.h"
 #include "aesim/model.h"
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "clock.h"
 
 /* The sample observer: one trajectory row per sample (time, states, derived outputs). */
 typedef struct sampler {
@@ -92,7 +86,7 @@ static void copy_events(ae_run_result *res, const ae_events *ev) {
 
 int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae_error *err) {
   memset(res, 0, sizeof *res);
-  double t0 = now_seconds();
+  double t0 = ae_clock_seconds();
   const ae_params *p = ae_scenario_params(s);
   res->t_end = p->t_end;
   ae_polar *polar = NULL;
@@ -156,7 +150,7 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
    * samples: its final state becomes the last trajectory row, as at t_end. */
   if (run_rc == AE_OK && res->stats.t_reached > res->t_reached)
     run_rc = sample(&smp, res->stats.t_reached, res->y_final, &run_err);
-  res->wall_seconds = now_seconds() - t0;
+  res->wall_seconds = ae_clock_seconds() - t0;
   if (res->stats.t_reached > res->t_reached) res->t_reached = res->stats.t_reached;
   ae_events_finish(ev, res->t_reached, res->y_final, p->t_end);
   copy_events(res, ev);
@@ -177,7 +171,7 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
 done:
   ae_events_free(ev);
   res->status = rc;
-  if (!res->wall_seconds) res->wall_seconds = now_seconds() - t0;
+  if (!res->wall_seconds) res->wall_seconds = ae_clock_seconds() - t0;
   free(buf);
   ae_model_free(m);
   ae_polar_free(polar);

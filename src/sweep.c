@@ -5,18 +5,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "aesim/h5out.h"
 #include "aesim/model.h"
 #include "aesim/parallel.h"
 #include "aesim/scenario.h"
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "clock.h"
 
 /* One value of the parameter, resolved and checked. */
 typedef struct sweep_value {
@@ -358,7 +352,7 @@ static int setup_jobs(sweep_ctx *c, ae_sweep_result *r, sweep_value *v, size_t n
 int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output_path,
                  ae_sweep_result **out, ae_error *err) {
   *out = NULL;
-  double t0 = now_seconds();
+  double t0 = ae_clock_seconds();
   if (o->n < 1 || o->n > 1000000 || !isfinite(o->from) || !isfinite(o->to))
     return ae_error_set(err, AE_ERR_INPUT, "--param", 0, o->param, "need 1 to 1e6 finite values");
   ae_sweep_result *r = calloc(1, sizeof *r);
@@ -410,7 +404,7 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
   }
   if (!rc) {
     find_hysteresis(r, v);
-    r->wall_seconds = now_seconds() - t0;
+    r->wall_seconds = ae_clock_seconds() - t0;
   }
   if (c.h) {
     if (!rc) rc = write_rows(r, c.h, err);
