@@ -59,12 +59,13 @@ int ae_parallel_run(size_t n, int threads, ae_job_fn job, ae_job_done_fn done, v
   pthread_mutex_init(&p.mu, NULL);
   pthread_cond_init(&p.cv, NULL);
   size_t started = 0;
-  int rc = AE_OK;
+  int rc = AE_OK, why = 0;
   for (; started < nt; started++)
-    if (pthread_create(&tid[started], NULL, worker, &p)) break;
+    if ((why = pthread_create(&tid[started], NULL, worker, &p))) break;
   if (started == 0) {
-    rc = ae_error_set(err, AE_ERR_NUMERIC, NULL, 0, NULL, "cannot create threads (--jobs %d)",
-                      threads);
+    /* EAGAIN: the system's or the user's thread limit, not a numerical failure. */
+    rc = ae_error_set(err, AE_ERR_RESOURCE, NULL, 0, NULL, "cannot create threads (--jobs %d): %s",
+                      threads, strerror(why));
   } else {
     /* Fewer threads than asked still finish every job. */
     for (size_t consumed = 0; consumed < n;) {

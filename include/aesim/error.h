@@ -18,7 +18,8 @@
   X(AE_ERR_NOMEM, -4, "out of memory")                                 \
   X(AE_ERR_RANGE, -5, "value outside the valid range")                 \
   X(AE_ERR_NUMERIC, -6, "numerical failure")                           \
-  X(AE_ERR_NOT_FOUND, -7, "no solution found")
+  X(AE_ERR_NOT_FOUND, -7, "no solution found")                         \
+  X(AE_ERR_RESOURCE, -8, "system resource unavailable")
 
 typedef enum ae_status {
 #define AE_X_ENUM(name, value, text) name = value,

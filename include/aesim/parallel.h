@@ -18,8 +18,8 @@ typedef void (*ae_job_fn)(void *ctx, size_t i);
 typedef void (*ae_job_done_fn)(void *ctx, size_t i, size_t n_done);
 
 /* Run jobs 0..n−1 on min(threads, n) threads (threads <= 1: all on the calling thread, in
- * order). Returns 0, or AE_ERR_NOMEM / AE_ERR_NUMERIC if threads could not be created (no
- * job has run then). done may be NULL. */
+ * order). Returns 0, or AE_ERR_NOMEM / AE_ERR_RESOURCE if no thread could be created (no
+ * job has run then; with fewer threads than asked every job still runs). done may be NULL. */
 AE_API int ae_parallel_run(size_t n, int threads, ae_job_fn job, ae_job_done_fn done, void *ctx,
                            ae_error *err);
 
