@@ -821,8 +821,6 @@ void ae_events_finish(ae_events *ev, double t, const double *y, double t_end) {
 const ae_events_summary *ae_events_result(const ae_events *ev) { return &ev->s; }
 size_t ae_events_npeaks(const ae_events *ev) { return ev->n_peaks; }
 const ae_peak *ae_events_peaks(const ae_events *ev) { return ev->peaks; }
-size_t ae_events_nenvelope(const ae_events *ev) { return ev->n_env; }
-const ae_envelope *ae_events_envelope(const ae_events *ev) { return ev->env; }
 
 int ae_events_simulate(const ae_model *m, const double *y0, const ae_sim_options *o,
                        const ae_events_config *c, const ae_sim_observer *inner,

@@ -1070,7 +1070,6 @@ int ae_scenario_load(const char *path, const char *const *overrides, size_t n_ov
 }
 
 const ae_params *ae_scenario_params(const ae_scenario *s) { return &s->p; }
-ae_params *ae_scenario_params_mut(ae_scenario *s) { return &s->p; }
 const char *ae_scenario_name(const ae_scenario *s) { return s->name; }
 const char *ae_scenario_path(const ae_scenario *s) { return s->path; }
 const char *ae_scenario_text(const ae_scenario *s) { return s->text ? s->text : ""; }

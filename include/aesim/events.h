@@ -149,8 +149,6 @@ AE_API void ae_events_finish(ae_events *ev, double t, const double *y, double t_
 AE_API const ae_events_summary *ae_events_result(const ae_events *ev);
 AE_API size_t ae_events_npeaks(const ae_events *ev);
 AE_API const ae_peak *ae_events_peaks(const ae_events *ev);
-AE_API size_t ae_events_nenvelope(const ae_events *ev);
-AE_API const ae_envelope *ae_events_envelope(const ae_events *ev);
 
 /* Create, integrate with ae_simulate, finish: the whole run without files. *out (the
  * event layer, to be freed) is set whenever the integration started, also when it failed

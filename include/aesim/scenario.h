@@ -142,9 +142,6 @@ AE_API int ae_scenario_parse(const char *name, const char *text, const char *bas
                              ae_scenario **out, ae_error *err);
 
 AE_API const ae_params *ae_scenario_params(const ae_scenario *s);
-/* Mutable access for programs that vary a parameter (sweeps); re-run checks with
- * ae_scenario_check() afterwards. */
-AE_API ae_params *ae_scenario_params_mut(ae_scenario *s);
 AE_API int ae_scenario_check(const ae_scenario *s, ae_error *err);
 AE_API const char *ae_scenario_name(const ae_scenario *s);
 /* The scenario name a path gives: its file name without the directory and a final ".ini"
