@@ -161,7 +161,8 @@ static size_t closest(const ae_linear_point *pt, double complex target, const do
   return best;
 }
 
-/* Re λ of the mode continuing `target` at speed U (the function whose root is the crossing). */
+/* The function whose root is the crossing: Re λ of the mode continuing `target` at speed U,
+ * or det A for a real crossing. */
 typedef struct crossing_fn {
   ae_model *m;
   const double *y_guess;
