@@ -21,7 +21,6 @@ typedef struct compare_ctx {
   const ae_compare_options *o;
   double amplitude;
   ae_compare_row *rows;
-  ae_compare_result *res;
 } compare_ctx;
 
 /* The critical mode: the least stable eigenvalue with Im λ >= 0. */
@@ -312,8 +311,7 @@ int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
     if (!res->rows) rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
   compare_ctx c = {.p = p, .polar = polar, .o = o,
-                   .amplitude = o->amplitude > 0 ? o->amplitude : AE_COMPARE_AMPLITUDE,
-                   .res = res};
+                   .amplitude = o->amplitude > 0 ? o->amplitude : AE_COMPARE_AMPLITUDE};
   if (!rc) {
     res->n_rows = o->n_speeds;
     res->speed_unit = p->speed_unit;
