@@ -218,7 +218,8 @@ static int search_read(void *ctx, double x, ae_reading *rd, ae_error *err) {
   ae_compare_result *res = sc->res;
   ae_compare_run r;
   run_speed(c, x, &r, NULL);
-  if (add_search_run(res, &r)) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  if (add_search_run(res, &r))
+    return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   if (c->o->progress) c->o->progress(c->o->progress_user, c->o->n_speeds + res->n_search, 0);
   int sg = growth_sign(&r);
   if (sg == 0 && r.verdict != AE_VERDICT_DIVERGENCE && r.verdict != AE_VERDICT_LIMIT_EXCEEDED) {
