@@ -6,18 +6,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "aesim/h5out.h"
 #include "aesim/linear.h"
 #include "aesim/model.h"
 #include "aesim/parallel.h"
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "clock.h"
+#include "roots.h"
 
 /* What every job reads (never writes). */
 typedef struct compare_ctx {
@@ -26,7 +21,6 @@ typedef struct compare_ctx {
   const ae_compare_options *o;
   double amplitude;
   ae_compare_row *rows;
-  ae_compare_result *res;
 } compare_ctx;
 
 /* The critical mode: the least stable eigenvalue with Im λ >= 0. */
@@ -110,8 +104,8 @@ static void run_speed(const compare_ctx *c, double speed, ae_compare_run *r, ae_
   size_t k = 0;
   if (!rc) {
     ae_error le;
+    ae_model_set_speed(m, r->U); /* the nonlinear run's speed (the model has the scenario's) */
     lin_ok = ae_linear_at_speed(m, r->U, NULL, pt, &le) == AE_OK;
-    ae_model_set_speed(m, r->U);
     if (lin_ok) k = critical_mode(pt);
     if (row) {
       row->linear_ok = lin_ok;
@@ -218,46 +212,50 @@ static int add_search_run(ae_compare_result *res, const ae_compare_run *r) {
   return 0;
 }
 
-/* Regula falsi with the Illinois modification on σ(speed) in [a, b], σ(a) < 0 < σ(b):
- * superlinear, and the bracket always shrinks on both sides. Bisection where the secant
- * point is not usable or the run gave no number. */
-static double search_root(compare_ctx *c, double a, double b, double fa, double fb,
-                          ae_compare_result *res, ae_error *err) {
-  double tol = c->o->search_tol > 0 ? c->o->search_tol : 1e-5;
-  int side = 0;
-  for (int it = 0; it < 60 && (b - a) > tol * fabs(b); it++) {
-    double x = isfinite(fa) && isfinite(fb) && fb != fa ? b - fb * (b - a) / (fb - fa) : NAN;
-    if (!(x > a && x < b)) x = 0.5 * (a + b); /* no usable secant point: bisect */
-    ae_compare_run r;
-    run_speed(c, x, &r, NULL);
-    if (add_search_run(res, &r)) {
-      ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-      return NAN;
-    }
-    if (c->o->progress) c->o->progress(c->o->progress_user, c->o->n_speeds + res->n_search, 0);
-    int sg = growth_sign(&r);
-    double fx = sg ? r.growth_rate : NAN;
-    if (sg == 0 && r.verdict != AE_VERDICT_DIVERGENCE && r.verdict != AE_VERDICT_LIMIT_EXCEEDED) {
-      /* No reading (irregular, undetermined, failed): the side of the root is unknown. */
-      snprintf(res->note, sizeof res->note,
-               "the search stopped: its run at %.8g gave no growth reading (%s%s%.300s)", x,
-               ae_verdict_name(r.verdict), r.status ? ": " : "", r.error);
-      res->search_width = (b - a) / fabs(b);
-      return NAN;
-    }
-    if (sg < 0) {
-      a = x, fa = fx;
-      if (side == -1 && isfinite(fb)) fb *= 0.5;
-      side = -1;
-    } else {
-      b = x, fb = sg > 0 ? fx : NAN;
-      if (side == 1 && isfinite(fa)) fa *= 0.5;
-      side = 1;
-    }
+/* One run of the flutter search: the side of the root its measured growth gives. */
+typedef struct search_ctx {
+  compare_ctx *c;
+  ae_compare_result *res;
+} search_ctx;
+
+static int search_read(void *ctx, double x, ae_reading *rd, ae_error *err) {
+  search_ctx *sc = ctx;
+  compare_ctx *c = sc->c;
+  ae_compare_result *res = sc->res;
+  ae_compare_run r;
+  run_speed(c, x, &r, NULL);
+  if (add_search_run(res, &r))
+    return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  if (c->o->progress) c->o->progress(c->o->progress_user, c->o->n_speeds + res->n_search, 0);
+  int sg = growth_sign(&r);
+  if (sg == 0 && r.verdict != AE_VERDICT_DIVERGENCE && r.verdict != AE_VERDICT_LIMIT_EXCEEDED) {
+    /* No reading (irregular, undetermined, failed): the side of the root is unknown. */
+    snprintf(res->note, sizeof res->note,
+             "the search stopped: its run at %.8g gave no growth reading (%s%s%.300s)", x,
+             ae_verdict_name(r.verdict), r.status ? ": " : "", r.error);
+    *rd = (ae_reading){AE_SIDE_NONE, NAN};
+    return AE_OK;
   }
-  res->search_width = (b - a) / fabs(b);
-  /* The root of the final secant (the bracket's ends with their measured σ). */
-  return isfinite(fa) && isfinite(fb) && fb != fa ? b - fb * (b - a) / (fb - fa) : 0.5 * (a + b);
+  /* A runaway or a limit is on the unstable side, without a growth rate to interpolate. */
+  *rd = (ae_reading){sg < 0 ? AE_SIDE_NEG : AE_SIDE_POS, sg ? r.growth_rate : NAN};
+  return AE_OK;
+}
+
+/* The Illinois regula falsi (roots.h) on σ(speed) in [a, b], σ(a) < 0 < σ(b): superlinear,
+ * and the bracket always shrinks on both sides; bisection where the secant point is not
+ * usable or a run gave no number. *U is the root of the final secant (the bracket's ends
+ * with their measured σ), NaN if a run gave no reading. */
+static int search_root(compare_ctx *c, double a, double b, double fa, double fb,
+                       ae_compare_result *res, double *U, ae_error *err) {
+  double tol = c->o->search_tol > 0 ? c->o->search_tol : 1e-5;
+  search_ctx sc = {c, res};
+  ae_bracket br = {.neg = a, .pos = b, .fneg = fa, .fpos = fb, .last = AE_SIDE_NONE};
+  ae_bracket_end end;
+  int rc = ae_bracket_illinois(search_read, &sc, &br, tol, 60, &end, err);
+  if (rc) return rc;
+  res->search_width = (br.pos - br.neg) / fabs(br.pos);
+  *U = end == AE_BRACKET_NO_READING ? NAN : ae_bracket_estimate(&br);
+  return AE_OK;
 }
 
 static int nonlinear_flutter(compare_ctx *c, ae_compare_result *res, ae_error *err) {
@@ -265,17 +263,9 @@ static int nonlinear_flutter(compare_ctx *c, ae_compare_result *res, ae_error *e
   for (size_t i = 0; i + 1 < res->n_rows; i++) {
     const ae_compare_run *r0 = &res->rows[i].run, *r1 = &res->rows[i + 1].run;
     int s0 = growth_sign(r0), s1 = growth_sign(r1);
-    if (s0 < 0 && s1 > 0) {
-      ae_error e;
-      ae_error_clear(&e);
-      double U = search_root(c, r0->speed, r1->speed, r0->growth_rate, r1->growth_rate, res, &e);
-      if (e.code) {
-        if (err) *err = e;
-        return e.code;
-      }
-      res->nonlinear_flutter_speed = U;
-      return AE_OK;
-    }
+    if (s0 < 0 && s1 > 0)
+      return search_root(c, r0->speed, r1->speed, r0->growth_rate, r1->growth_rate, res,
+                         &res->nonlinear_flutter_speed, err);
     if (s0 < 0 && (r1->verdict == AE_VERDICT_DIVERGENCE || r1->verdict == AE_VERDICT_LIMIT_EXCEEDED)) {
       snprintf(res->note, sizeof res->note,
                "the first unstable grid speed %.8g is %s, not an oscillatory growth: no flutter "
@@ -313,7 +303,7 @@ static int check_options(const ae_scenario *s, const ae_compare_options *o, ae_e
 int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
                        ae_compare_result **out, ae_error *err) {
   *out = NULL;
-  double t0 = now_seconds();
+  double t0 = ae_clock_seconds();
   int rc = check_options(s, o, err);
   if (rc) return rc;
   const ae_params *p = ae_scenario_params(s);
@@ -328,8 +318,7 @@ int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
     if (!res->rows) rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
   compare_ctx c = {.p = p, .polar = polar, .o = o,
-                   .amplitude = o->amplitude > 0 ? o->amplitude : AE_COMPARE_AMPLITUDE,
-                   .res = res};
+                   .amplitude = o->amplitude > 0 ? o->amplitude : AE_COMPARE_AMPLITUDE};
   if (!rc) {
     res->n_rows = o->n_speeds;
     res->speed_unit = p->speed_unit;
@@ -351,7 +340,7 @@ int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
   if (!rc) {
     res->relative_difference =
         (res->nonlinear_flutter_speed - res->linear_flutter_speed) / res->linear_flutter_speed;
-    res->wall_seconds = now_seconds() - t0;
+    res->wall_seconds = ae_clock_seconds() - t0;
   }
   ae_polar_free(polar);
   if (rc) {

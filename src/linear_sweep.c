@@ -1,5 +1,7 @@
 /* aesim — linear analysis over a range of wind speeds: continuation of the equilibrium,
- * eigenvalues at each speed, mode tracking by continuity, critical speeds by Brent.
+ * eigenvalues at each speed, mode tracking by continuity, critical speeds by Brent's method
+ * and ends of the equilibrium branch by bisection (roots.h). Every analysis goes through
+ * ae_linear_at_speed, which restores the model's speed, so a sweep leaves it as it was.
  *
  * Tracking (not sorting by frequency): the eigenvalues at the new speed are assigned to the
  * modes of the previous speed by the smallest combined distance between the new eigenvalue
@@ -14,6 +16,7 @@
 #include <string.h>
 
 #include "aesim/linear.h"
+#include "roots.h"
 
 struct ae_linear_sweep {
   size_t n_speeds, n;          /* speeds, active states (= modes) */
@@ -48,10 +51,10 @@ const char *ae_critical_type_name(ae_critical_type t) {
   return "unknown";
 }
 
-int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
-                       ae_error *err) {
+/* The analysis at the model's current speed U. */
+static int analyse(const ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
+                   ae_error *err) {
   size_t N = ae_model_nstates(m);
-  ae_model_set_speed(m, U);
   memset(pt, 0, sizeof *pt);
   pt->U = U;
   if (y_guess) memcpy(pt->y_eq, y_guess, N * sizeof(double));
@@ -69,6 +72,17 @@ int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_p
   int rc = ae_linear_jacobian(m, 0.0, pt->y_eq, A, err);
   if (!rc) rc = ae_linear_eigen(A, pt->n, pt->lambda, pt->V, err);
   free(A);
+  return rc;
+}
+
+int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
+                       ae_error *err) {
+  size_t N = ae_model_nstates(m);
+  if (N > 64) return ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "%zu states: at most 64", N);
+  double U_model = ae_model_params(m)->U;
+  ae_model_set_speed(m, U);
+  int rc = analyse(m, U, y_guess, pt, err);
+  ae_model_set_speed(m, U_model); /* the caller's model stays at its own speed */
   return rc;
 }
 
@@ -176,7 +190,8 @@ static size_t closest(const ae_linear_point *pt, double complex target, const do
   return best;
 }
 
-/* Re λ of the mode continuing `target` at speed U (Brent's function). */
+/* The function whose root is the crossing: Re λ of the mode continuing `target` at speed U,
+ * or det A for a real crossing. */
 typedef struct crossing_fn {
   ae_model *m;
   const double *y_guess;
@@ -184,79 +199,51 @@ typedef struct crossing_fn {
   double complex vref[AE_MAX_STATES];
   ae_linear_point *pt;
   size_t j;
-  int ok;
   int use_det;        /* real crossing: root of det A instead of one eigenvalue's Re */
   double scale[AE_MAX_STATES]; /* |λ_k| at the bracket start, for det A */
 } crossing_fn;
 
-static double crossing_eval(crossing_fn *f, double U) {
-  ae_error e;
-  if (ae_linear_at_speed(f->m, U, f->y_guess, f->pt, &e)) {
-    f->ok = 0;
-    return NAN;
-  }
+static int crossing_eval(void *ctx, double U, double *value, ae_error *err) {
+  crossing_fn *f = ctx;
+  int rc = ae_linear_at_speed(f->m, U, f->y_guess, f->pt, err);
+  if (rc) return rc;
   f->j = closest(f->pt, f->target, f->vref);
-  if (!f->use_det) return creal(f->pt->lambda[f->j]);
+  if (!f->use_det) {
+    *value = creal(f->pt->lambda[f->j]);
+    return AE_OK;
+  }
   /* A real eigenvalue through zero is a sign change of det A = Π λ_k (complex pairs add
    * |λ|² > 0): smooth in U, unlike picking one branch of a real pair born at coalescence.
    * Each factor is scaled by its size at the bracket start to keep the product O(1). */
   double complex d = 1;
   for (size_t k = 0; k < f->pt->n; k++) d *= f->pt->lambda[k] / f->scale[k];
-  return creal(d);
+  *value = creal(d);
+  return AE_OK;
 }
 
-/* Brent's method (Brent 1973, ch. 4) on [a, b] with f(a)·f(b) < 0. */
-static double brent(crossing_fn *f, double a, double b, double fa, double fb, double tol) {
-  double c = a, fc = fa, d = b - a, e = d;
-  for (int it = 0; it < 200; it++) {
-    if (fb * fc > 0) c = a, fc = fa, d = e = b - a;
-    if (fabs(fc) < fabs(fb)) a = b, b = c, c = a, fa = fb, fb = fc, fc = fa;
-    double tol1 = 2 * 1e-16 * fabs(b) + 0.5 * tol, xm = 0.5 * (c - b);
-    if (fabs(xm) <= tol1 || fb == 0) return b;
-    if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) {
-      double s = fb / fa, p, q;
-      if (a == c) {
-        p = 2 * xm * s;
-        q = 1 - s;
-      } else {
-        double r = fb / fc;
-        q = fa / fc;
-        p = s * (2 * xm * q * (q - r) - (b - a) * (r - 1));
-        q = (q - 1) * (r - 1) * (s - 1);
-      }
-      if (p > 0) q = -q;
-      p = fabs(p);
-      if (2 * p < fmin(3 * xm * q - fabs(tol1 * q), fabs(e * q))) e = d, d = p / q;
-      else d = xm, e = d;
-    } else {
-      d = xm, e = d;
-    }
-    a = b, fa = fb;
-    b += fabs(d) > tol1 ? d : (xm > 0 ? tol1 : -tol1);
-    fb = crossing_eval(f, b);
-    if (!f->ok) return NAN;
-  }
-  return b;
-}
-
-static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
-                            const double *y_guess, const ae_params *p) {
-  if (s->n_crit >= sizeof s->crit / sizeof s->crit[0]) return;
+/* The crossing of mode k's Re λ = 0 between speeds i − 1 and i, if one is found there (no
+ * equilibrium or no convergence inside the step: none is reported). Returns AE_OK, or
+ * AE_ERR_NOMEM. */
+static int locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
+                           const double *y_guess, const ae_params *p, ae_error *err) {
+  if (s->n_crit >= sizeof s->crit / sizeof s->crit[0]) return AE_OK;
   double complex l0 = s->lam[(i - 1) * s->n + k], l1 = s->lam[i * s->n + k];
   /* A complex pair crosses together: its member with Im > 0 reports it. Where the mode is
    * real at one end (coalescence or splitting within the step) only it crosses. */
   int real0 = cimag(l0) == 0, real1 = cimag(l1) == 0;
-  if (!real0 && !real1 && cimag(l1) < 0) return;
+  if (!real0 && !real1 && cimag(l1) < 0) return AE_OK;
   ae_linear_point *pt = malloc(sizeof *pt);
   crossing_fn *f = malloc(sizeof *f);
   if (!pt || !f) {
     free(pt); free(f);
-    return;
+    return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
-  *f = (crossing_fn){.m = m, .y_guess = y_guess, .target = l0, .pt = pt, .ok = 1};
+  *f = (crossing_fn){.m = m, .y_guess = y_guess, .target = l0, .pt = pt};
   /* Reference eigenvector: the mode's shape at the bracket start, re-evaluated. */
-  crossing_eval(f, s->U[i - 1]);
-  if (f->ok) {
+  ae_error e;
+  double fa, fb, fU, U = NAN;
+  int rc = crossing_eval(f, s->U[i - 1], &fa, &e);
+  if (!rc) {
     size_t j0 = closest(pt, l0, (double complex[AE_MAX_STATES]){0});
     unit_vector(pt, j0, f->vref);
     f->target = 0.5 * (l0 + l1);
@@ -265,10 +252,12 @@ static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
       for (size_t q = 0; q < pt->n; q++) f->scale[q] = fmax(cabs(pt->lambda[q]), 1e-300);
     }
     double a = s->U[i - 1], b = s->U[i];
-    double fa = crossing_eval(f, a), fb = crossing_eval(f, b);
-    double U = f->ok && fa * fb <= 0 ? brent(f, a, b, fa, fb, 1e-12 * b) : NAN;
-    if (isfinite(U)) {
-      crossing_eval(f, U);
+    rc = crossing_eval(f, a, &fa, &e);
+    if (!rc) rc = crossing_eval(f, b, &fb, &e);
+    if (!rc && !(fa * fb <= 0)) rc = AE_ERR_NOT_FOUND; /* no sign change after all */
+    if (!rc) rc = ae_root_brent(crossing_eval, f, a, b, fa, fb, 1e-12 * b, 200, &U, &e);
+    if (!rc) rc = crossing_eval(f, U, &fU, &e); /* the crossing mode's shape at U */
+    if (!rc) {
       if (f->use_det) { /* the crossing eigenvalue is the real one nearest zero */
         double best = INFINITY;
         for (size_t q = 0; q < pt->n; q++)
@@ -300,6 +289,9 @@ static void locate_crossing(ae_linear_sweep *s, ae_model *m, size_t i, size_t k,
   }
   free(pt);
   free(f);
+  if (rc != AE_ERR_NOMEM) return AE_OK;
+  if (err) *err = e;
+  return rc;
 }
 
 /* Sign of det A = Π λ_k (a real eigenvalue through zero flips it). */
@@ -309,42 +301,74 @@ static int det_sign(const ae_linear_point *pt) {
   return creal(d) >= 0 ? 1 : -1;
 }
 
+/* "Still on the branch" at U (see locate_branch_end); y is the branch's last point. */
+typedef struct branch_fn {
+  ae_model *m;
+  ae_linear_point *pt;
+  double *y;
+  size_t N;
+  size_t pitch_q; /* state index of θ */
+  int sign0;
+  double theta_far;
+} branch_fn;
+
+static int branch_read(void *ctx, double U, ae_reading *rd, ae_error *err) {
+  branch_fn *b = ctx;
+  ae_error e;
+  int rc = ae_linear_at_speed(b->m, U, b->y, b->pt, &e);
+  if (rc == AE_ERR_NOMEM) {
+    if (err) *err = e;
+    return rc;
+  }
+  int on = rc == 0 && det_sign(b->pt) == b->sign0 &&
+           !(fabs(b->pt->y_eq[b->pitch_q] - b->theta_far) <
+             fabs(b->pt->y_eq[b->pitch_q] - b->y[b->pitch_q]));
+  if (on) memcpy(b->y, b->pt->y_eq, b->N * sizeof *b->y);
+  *rd = (ae_reading){on ? AE_SIDE_NEG : AE_SIDE_POS, NAN};
+  return AE_OK;
+}
+
+/* The model's outputs at speed U, its own speed restored (α of an equilibrium at U). */
+static int outputs_at(ae_model *m, double U, const double *y, double *out, ae_error *err) {
+  double U_model = ae_model_params(m)->U;
+  ae_model_set_speed(m, U);
+  int rc = ae_model_outputs(m, 0.0, y, out, err);
+  ae_model_set_speed(m, U_model);
+  return rc;
+}
+
 /* The end of an equilibrium branch. With a mean incidence (or C_L0 ≠ 0) static divergence is
  * imperfect: the equilibrium continued from below either runs away (no equilibrium past
  * U_D for a linear moment) or turns back at a fold and the Newton iteration lands on another
  * branch (e.g. a stalled one). Either way the continued branch ends where a real eigenvalue
- * reaches zero. Bisection on "Newton, started from the last point of the branch, converges
- * to an equilibrium with the same sign of det A that is closer in θ to the branch than to
- * the other branch Newton found at U_b (theta_far; NaN when it found none)" brackets
- * that end. */
-static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const double *ya,
-                              double Ub, double theta_far, size_t N) {
-  if (s->n_crit >= sizeof s->crit / sizeof s->crit[0]) return;
+ * reaches zero. Bisection (the bracketing search with readings that have a side only) on
+ * "Newton, started from the last point of the branch, converges to an equilibrium with the
+ * same sign of det A that is closer in θ to the branch than to the other branch Newton
+ * found at U_b (theta_far; NaN when it found none)" brackets that end. Returns AE_OK, or
+ * AE_ERR_NOMEM. */
+static int locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const double *ya,
+                             double Ub, double theta_far, size_t N, ae_error *err) {
+  if (s->n_crit >= sizeof s->crit / sizeof s->crit[0]) return AE_OK;
   ae_linear_point *pt = malloc(sizeof *pt);
   double *y = malloc(N * sizeof *y);
   if (!pt || !y) {
     free(pt);
     free(y);
-    return;
+    return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
   memcpy(y, ya, N * sizeof *y);
   ae_error e;
-  int sign0 = ae_linear_at_speed(m, Ua, y, pt, &e) == 0 ? det_sign(pt) : 1;
-  double lo = Ua, hi = Ub;
-  for (int it = 0; it < 200 && hi - lo > 1e-10 * hi; it++) {
-    double mid = 0.5 * (lo + hi);
-    if (ae_linear_at_speed(m, mid, y, pt, &e) == 0 && det_sign(pt) == sign0 &&
-        !(fabs(pt->y_eq[s->pitch_q] - theta_far) < fabs(pt->y_eq[s->pitch_q] - y[s->pitch_q]))) {
-      lo = mid;
-      memcpy(y, pt->y_eq, N * sizeof *y);
-    } else {
-      hi = mid;
-    }
-  }
+  int rc = ae_linear_at_speed(m, Ua, y, pt, &e);
+  branch_fn f = {m, pt, y, N, s->pitch_q, rc == 0 ? det_sign(pt) : 1, theta_far};
+  ae_bracket br = {.neg = Ua, .pos = Ub, .fneg = NAN, .fpos = NAN, .last = AE_SIDE_NONE};
+  ae_bracket_end end;
+  if (rc != AE_ERR_NOMEM) rc = ae_bracket_illinois(branch_read, &f, &br, 1e-10, 200, &end, &e);
+  double lo = br.neg, hi = br.pos;
   ae_critical c = {.type = AE_CRIT_DIVERGENCE, .fold = 1, .U = 0.5 * (lo + hi),
                    .uncertainty = 0.5 * (hi - lo), .direction = 1, .amplitude_ratio = NAN};
   int report = 0;
-  if (ae_linear_at_speed(m, lo, y, pt, &e) == 0) {
+  if (rc != AE_ERR_NOMEM) rc = ae_linear_at_speed(m, lo, y, pt, &e);
+  if (rc == 0) {
     size_t j = 0;
     double best = INFINITY, largest = 0;
     for (size_t k = 0; k < pt->n; k++) {
@@ -358,9 +382,10 @@ static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const 
      * ended by the polar's range has an ordinary spectrum) ... */
     double alo, ahi, *out = malloc(ae_model_noutputs(m) * sizeof *out);
     ae_polar_range(ae_model_polar(m), &alo, &ahi);
-    int at_edge = out && ae_model_outputs(m, 0.0, pt->y_eq, out, &e) == 0 &&
-                  fmin(fabs(out[s->alpha_eff] - alo), fabs(out[s->alpha_eff] - ahi)) <
-                      1e-4 * (ahi - alo);
+    int orc = out ? outputs_at(m, lo, pt->y_eq, out, &e) : AE_ERR_NOMEM;
+    int at_edge = orc == 0 && fmin(fabs(out[s->alpha_eff] - alo), fabs(out[s->alpha_eff] - ahi)) <
+                                  1e-4 * (ahi - alo);
+    if (orc == AE_ERR_NOMEM) rc = orc;
     free(out);
     /* ... or the equilibrium ran away (a moment linear in α: θ_eq → ∞ at U_D). */
     int runaway = fabs(pt->y_eq[s->pitch_q]) > 1.0 + 100.0 * fabs(ya[s->pitch_q]);
@@ -373,9 +398,12 @@ static void locate_branch_end(ae_linear_sweep *s, ae_model *m, double Ua, const 
     describe_mode(s, q, &c);
     c.phase_deg = 0;
   }
-  if (report) s->crit[s->n_crit++] = c;
+  if (report && rc != AE_ERR_NOMEM) s->crit[s->n_crit++] = c;
   free(pt);
   free(y);
+  if (rc != AE_ERR_NOMEM) return AE_OK;
+  if (err) *err = e;
+  return rc;
 }
 
 static void label_modes(ae_linear_sweep *s, const ae_linear_point *pt, const size_t *perm) {
@@ -461,8 +489,9 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
       for (size_t k = 0; k < n; k++) s->lam[i * n + k] = NAN;
       s->theta_eq[i] = NAN;
       /* The branch ended between the previous speed and this one. */
-      if (consecutive) locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], NAN, N);
-      ae_model_set_speed(m, speeds[i]); /* the search moved the model's speed */
+      if (consecutive && (rc = locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], NAN,
+                                                 N, err)))
+        goto done;
       continue;
     }
     /* A jump of the equilibrium far larger than the branch's own drift: the continued branch
@@ -471,8 +500,9 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
       double jump = fabs(pt->y_eq[s->pitch_q] - y_guess[s->pitch_q]);
       double drift = prev2 >= 0 ? fabs(s->theta_eq[prev] - s->theta_eq[prev2]) : 0;
       if (jump > 0.05 && jump > 5 * drift) {
-        locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i], pt->y_eq[s->pitch_q], N);
-        ae_model_set_speed(m, speeds[i]); /* pt still holds U_i's analysis */
+        if ((rc = locate_branch_end(s, m, speeds[i - 1], y_guess, speeds[i],
+                                    pt->y_eq[s->pitch_q], N, err)))
+          goto done;
         jumped = 1;
       }
     }
@@ -509,15 +539,16 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
      * jump between equilibrium branches: the eigenvalues are not continuous there). */
     if (consecutive && !jumped) {
       double *yg = malloc(N * sizeof *yg);
-      for (size_t k = 0; yg && k < n; k++) {
+      if (!yg) rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+      for (size_t k = 0; !rc && k < n; k++) {
         double r0 = creal(s->lam[(i - 1) * n + k]), r1 = creal(s->lam[i * n + k]);
         if ((r0 < 0) != (r1 < 0)) {
           memcpy(yg, y_guess, N * sizeof *yg);
-          locate_crossing(s, m, i, k, yg, p);
+          rc = locate_crossing(s, m, i, k, yg, p, err);
         }
       }
       free(yg);
-      ae_model_set_speed(m, speeds[i]); /* the root-finding moved the model's speed */
+      if (rc) goto done;
     }
     prev2 = prev;
     prev = (long)i;

@@ -1,5 +1,8 @@
 aesim_sources = files(
   'error.c',
+  'clock.c',
+  'roots.c',
+  'csv.c',
   'polar.c',
   'h5out.c',
   'scenario.c',

@@ -32,6 +32,8 @@
 #include <math.h>
 #include <stdbool.h>
 
+#include "roots.h"
+
 /* re + i·im exactly, also for infinite or NaN parts (CMPLX is missing from some
  * compilers; C17 6.2.5p13 gives double complex the layout of double[2]). */
 static double complex cplx(double re, double im) {
@@ -242,35 +244,61 @@ static double pk_residual(const ae_typical_section *ts, double U, ae_pk_form for
   return cimag(*z) - w;
 }
 
+/* Converged when |Δk| <= 1e-12 max(1, |k|), i.e. |r| <= 1e-12 max(U*, |ω|). */
+static bool pk_converged(double U, double w, double r) {
+  return fabs(r) <= PK_TOL * fmax(U, fabs(w));
+}
+
+/* r(ω) as a reading of the bracketing search; the root nearest to ref lands in z. */
+typedef struct pk_resid {
+  const ae_typical_section *ts;
+  double U;
+  ae_pk_form form;
+  double complex ref, z;
+} pk_resid;
+
+static int pk_read(void *ctx, double w, ae_reading *rd, ae_error *err) {
+  (void)err;
+  pk_resid *c = ctx;
+  double r = pk_residual(c->ts, c->U, c->form, w, c->ref, &c->z);
+  ae_side side = !isfinite(r) ? AE_SIDE_NONE
+                 : pk_converged(c->U, w, r) ? AE_SIDE_ROOT
+                 : r < 0 ? AE_SIDE_NEG : AE_SIDE_POS;
+  *rd = (ae_reading){side, r};
+  return AE_OK;
+}
+
 /* Solve r(ω) = 0 from the two iterates (a, fa), (b, fb): secant steps (which, unlike the
  * plain fixed point ω ← Im p̄, also converge where dIm p̄/dω > 1) until two iterates
- * bracket the solution, then the Illinois variant of regula falsi, which keeps it
- * bracketed. Converged when |Δk| <= 1e-12 max(1, |k|), i.e. |r| <= 1e-12 max(U*, |ω|). */
+ * bracket the solution, then the Illinois regula falsi (roots.h), which keeps it
+ * bracketed; PK_MAX_ITER residuals in all (counting a and b). A bracket that shrinks to
+ * rounding without a zero is a sign change where the nearest root switched branch. */
 static int pk_solve(const ae_typical_section *ts, double U, ae_pk_form form,
                     double complex ref, double a, double fa, double b, double fb,
                     double complex *p_out) {
-  double complex z = pk_root_near(ts, U, form, b, ref);
-  bool bracketed = (fa < 0) != (fb < 0);
-  for (int it = 2; it < PK_MAX_ITER && isfinite(fb); it++) {
-    if (fabs(fb) <= PK_TOL * fmax(U, fabs(b))) {
-      *p_out = z;
+  pk_resid c = {ts, U, form, ref, pk_root_near(ts, U, form, b, ref)};
+  int it = 2;
+  for (; it < PK_MAX_ITER && isfinite(fb); it++) {
+    if (pk_converged(U, b, fb)) {
+      *p_out = c.z;
       return AE_OK;
     }
-    if (bracketed && fabs(b - a) <= 4 * DBL_EPSILON * fmax(fabs(a), fabs(b)))
-      break; /* a sign change without a zero: the nearest root switched branch here */
-    double c = fb != fa ? b - fb * (b - a) / (fb - fa) : b + fb; /* secant / false position */
-    if (!isfinite(c)) break;
-    double fc = pk_residual(ts, U, form, c, ref, &z);
-    bool flip = (fc < 0) != (fb < 0);
-    if (bracketed && !flip) {
-      fa *= 0.5; /* Illinois: the end kept twice in a row has its residual halved */
-    } else {
-      a = b, fa = fb;
-    }
-    bracketed = bracketed || flip;
-    b = c, fb = fc;
+    if ((fa < 0) != (fb < 0)) break; /* bracketed */
+    double w = fb != fa ? b - fb * (b - a) / (fb - fa) : b + fb; /* secant */
+    if (!isfinite(w)) return AE_ERR_NUMERIC;
+    a = b, fa = fb;
+    b = w, fb = pk_residual(ts, U, form, w, ref, &c.z);
   }
-  return AE_ERR_NUMERIC;
+  if (it >= PK_MAX_ITER || !isfinite(fb)) return AE_ERR_NUMERIC;
+  /* b is the newer iterate: the end moved last, for the Illinois rule. */
+  ae_bracket br = fa < 0 ? (ae_bracket){a, b, fa, fb, AE_SIDE_POS, b}
+                         : (ae_bracket){b, a, fb, fa, AE_SIDE_NEG, b};
+  ae_bracket_end end;
+  if (ae_bracket_illinois(pk_read, &c, &br, 4 * DBL_EPSILON, PK_MAX_ITER - it, &end, NULL) ||
+      end != AE_BRACKET_ROOT)
+    return AE_ERR_NUMERIC;
+  *p_out = c.z;
+  return AE_OK;
 }
 
 /* The mode nearest to guess at speed U: k = Im p̄ / U* solved by pk_solve, started with
@@ -280,7 +308,7 @@ static int pk_mode(const ae_typical_section *ts, double U, ae_pk_form form,
   double complex z;
   double a = cimag(guess), fa = pk_residual(ts, U, form, a, guess, &z);
   /* No C(k) dependence at U* = 0 in the Laplace form: one solve is exact. */
-  if (fabs(fa) <= PK_TOL * fmax(U, fabs(a)) || (U == 0 && form == AE_PK_LAPLACE)) {
+  if (pk_converged(U, a, fa) || (U == 0 && form == AE_PK_LAPLACE)) {
     *p_out = z;
     return AE_OK;
   }
@@ -472,47 +500,12 @@ static int pk_probe_eval(const pk_probe *pr, double U, double complex *p, ae_err
   return rc;
 }
 
-/* Brent's method (Brent 1973, "Algorithms for minimization without derivatives", ch. 4)
- * for Re p̄(U) = 0 on [a, b] with fa < 0 <= fb, to |Δ U| <= tol. */
-static int pk_brent(const pk_probe *pr, double a, double b, double fa, double fb, double tol,
-                    double *root, ae_error *err) {
-  double c = a, fc = fa, d = b - a, e = d;
-  for (int it = 0; it < 200; it++) {
-    if ((fb > 0 && fc > 0) || (fb < 0 && fc < 0)) c = a, fc = fa, d = e = b - a;
-    if (fabs(fc) < fabs(fb)) a = b, b = c, c = a, fa = fb, fb = fc, fc = fa;
-    double tol1 = 2 * DBL_EPSILON * fabs(b) + 0.5 * tol, xm = 0.5 * (c - b);
-    if (fabs(xm) <= tol1 || fb == 0) {
-      *root = b;
-      return AE_OK;
-    }
-    if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) { /* inverse quadratic / secant */
-      double s = fb / fa, pp, qq;
-      if (a == c) {
-        pp = 2 * xm * s, qq = 1 - s;
-      } else {
-        double qa = fa / fc, r = fb / fc;
-        pp = s * (2 * xm * qa * (qa - r) - (b - a) * (r - 1));
-        qq = (qa - 1) * (r - 1) * (s - 1);
-      }
-      if (pp > 0) qq = -qq;
-      pp = fabs(pp);
-      if (2 * pp < fmin(3 * xm * qq - fabs(tol1 * qq), fabs(e * qq))) {
-        e = d, d = pp / qq;
-      } else {
-        d = xm, e = d;
-      }
-    } else {
-      d = xm, e = d;
-    }
-    a = b, fa = fb;
-    b += fabs(d) > tol1 ? d : copysign(tol1, xm);
-    double complex p;
-    int rc = pk_probe_eval(pr, b, &p, err);
-    if (rc != AE_OK) return rc;
-    fb = creal(p);
-  }
-  return ae_error_set(err, AE_ERR_NUMERIC, NULL, 0, NULL,
-                      "p-k flutter: Brent refinement did not converge");
+/* Re p̄ of the probe's mode at U: the function whose root ae_root_brent finds. */
+static int pk_probe_re(void *ctx, double U, double *re, ae_error *err) {
+  double complex p;
+  int rc = pk_probe_eval(ctx, U, &p, err);
+  *re = creal(p);
+  return rc;
 }
 
 int ae_pk_flutter(const ae_typical_section *ts, double U_lo, double U_hi, double *U_flutter,
@@ -545,7 +538,8 @@ int ae_pk_flutter(const ae_typical_section *ts, double U_lo, double U_hi, double
       pk_probe pr = {ts, Uprev, {p[0], p[1]}, j};
       double root = NAN;
       double complex pr_p;
-      rc = pk_brent(&pr, Uprev, U, creal(p[j]), creal(pn[j]), 1e-10 * U, &root, err);
+      rc = ae_root_brent(pk_probe_re, &pr, Uprev, U, creal(p[j]), creal(pn[j]), 1e-10 * U, 200,
+                         &root, err);
       if (rc == AE_OK) rc = pk_probe_eval(&pr, root, &pr_p, err);
       if (rc != AE_OK) return rc;
       /* A p-k mode that jumped (see pk_march) can change sign without passing zero. */
