@@ -13,6 +13,7 @@ aesim_sources = files(
   'run.c',
   'linear.c',
   'linear_sweep.c',
+  'linear_report.c',
   'theodorsen.c',
   'events.c',
   'parallel.c',

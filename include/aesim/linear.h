@@ -99,4 +99,66 @@ AE_API double ae_linear_sweep_equilibrium_theta(const ae_linear_sweep *s, size_t
 AE_API size_t ae_linear_sweep_ncritical(const ae_linear_sweep *s);
 AE_API const ae_critical *ae_linear_sweep_critical(const ae_linear_sweep *s, size_t i);
 
+/* ---------------------------------------------------------------- the linear report */
+
+/* What `aesim linear` reports (src/linear_report.c): the speed sweep of a scenario and the
+ * quantities derived from it, with speeds also in the scenario's own units (U* =
+ * U/(b ω_α) for a [typical_section] scenario, else m/s). ae_output_linear (output.h)
+ * writes it as the kind = linear file. */
+
+/* Seed 002's dimensionless numbers at the mean incidence α0, B = the chord. */
+typedef struct ae_linear_numbers {
+  double f_x_hz, f_theta_hz;       /* uncoupled natural frequencies √(k/m)/2π */
+  double mass_parameter;           /* Mρ = ρB²/(2m), seed 002 eq. 9 */
+  double mass_parameter_theta;     /* Mρ_ε = ρB⁴/(2J), seed 002 eq. 24 */
+  double scruton_x, scruton_theta; /* Sc = 2mδ/(ρB²), 2Jδ/(ρB⁴), δ = 2πζ (eq. 78ff) */
+  double lockin_x, lockin_theta;   /* vortex lock-in speeds f B / St, m/s (0 without St) */
+  double K_L0, C_D0;               /* dC_L/dα (1/rad) and C_D of the polar at α0 */
+  double K_M0;                     /* dC_M/dα about the elastic axis, 1/rad */
+  double divergence_formula_mps;   /* √(k_θ/(a c K_M0)), a = ρS/2, seed 000 slide 31;
+                                      inf when K_M0 <= 0 */
+} ae_linear_numbers;
+
+/* A critical speed as located, and in the scenario's terms. */
+typedef struct ae_linear_report_critical {
+  ae_critical c;           /* c.U and c.uncertainty in m/s */
+  double speed;            /* c.U in the scenario's speed units */
+  double uncertainty;      /* c.uncertainty in the scenario's speed units */
+  double omega_ratio;      /* ω/ω_θ = 2π f/√(k_θ/J) */
+  double reduced_velocity; /* U/(f B); NaN when f = 0 */
+} ae_linear_report_critical;
+
+typedef struct ae_linear_report {
+  ae_linear_sweep *sweep;        /* the sweep itself (owned) */
+  double speed_unit;             /* m/s per scenario speed unit */
+  int nondimensional;            /* the scenario is a [typical_section] */
+  size_t n_speeds, n_modes;      /* N, n */
+  double *speed, *speed_mps;     /* N: scenario units, m/s */
+  int *equilibrium_found;        /* N: 1 where a static equilibrium was found */
+  double *equilibrium_theta;     /* N: pitch at the equilibrium, rad */
+  /* N × n, row-major ([i * n_modes + k]: tracked mode k at speed i); NaN where no
+   * equilibrium was found. */
+  double *eigenvalue_re, *eigenvalue_im; /* rad/s */
+  double *frequency_hz;          /* |Im λ|/2π */
+  double *damping_ratio;         /* −Re λ/|λ| (NaN for λ = 0) */
+  double *amplitude_ratio;       /* |x|/(b|θ|) of the mode shape, b the semichord */
+  double *phase_deg;             /* phase of x relative to θ in the mode shape */
+  const char **mode_label;       /* n: label of each tracked mode at the first speed */
+  size_t n_critical;
+  ae_linear_report_critical *critical;
+  ae_linear_numbers numbers;
+  /* Exact-Theodorsen p-k flutter speed, only for an analytic polar on a two-dof section
+   * with a heave spring (thin-airfoil theory); NaN otherwise or when it did not converge. */
+  int have_pk;
+  double pk_flutter_speed_mps, pk_flutter_speed, pk_omega_ratio; /* m/s, scenario units, ω/ω_θ */
+  double *buffer;                /* storage of the double arrays above */
+} ae_linear_report;
+
+/* Polar, model and ae_linear_sweep_run of s at speeds[0..n-1] (the scenario's speed units,
+ * increasing), then every derived quantity; strouhal (<= 0: none) gives the lock-in
+ * speeds. Errors are those of the scenario's polar and model and of the sweep. */
+AE_API int ae_linear_report_run(const ae_scenario *s, const double *speeds, size_t n,
+                                double strouhal, ae_linear_report **out, ae_error *err);
+AE_API void ae_linear_report_free(ae_linear_report *r);
+
 #endif
