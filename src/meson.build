@@ -2,6 +2,7 @@ aesim_sources = files(
   'error.c',
   'polar.c',
   'h5out.c',
+  'output.c',
   'scenario.c',
   'aero_common.c',
   'aero_quasi_steady.c',

@@ -8,8 +8,8 @@
 #include <time.h>
 
 #include "aesim/events.h"
-#include "aesim/h5out.h"
 #include "aesim/model.h"
+#include "output_stream.h"
 
 static double now_seconds(void) {
   struct timespec ts;
@@ -20,7 +20,7 @@ static double now_seconds(void) {
 /* The sample observer: one trajectory row per sample (time, states, derived outputs). */
 typedef struct sampler {
   const ae_model *model;
-  ae_h5_table *table;
+  ae_output *out;
   double *row;
   size_t n_states, n_out;
   ae_run_result *res;
@@ -36,48 +36,7 @@ static int sample(void *user, double t, const double *y, ae_error *err) {
   s->res->peak_abs_theta = fmax(s->res->peak_abs_theta, fabs(y[1]));
   s->res->n_samples++;
   s->res->t_reached = t;
-  return ae_h5_table_append(s->table, s->row, err);
-}
-
-static int write_header(ae_h5 *h, const ae_scenario *s, const ae_model *m, const ae_polar *polar,
-                        ae_error *err) {
-  int rc = 0;
-  const ae_params *p = ae_scenario_params(s);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "kind", "run", err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario_name", ae_scenario_name(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario_path", ae_scenario_path(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario", ae_scenario_text(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "aero_model", ae_model_aero_name(m), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "polar", ae_polar_name(polar), err);
-  if (!rc) rc = ae_h5_attr_double(h, "/", "U", p->U, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/", "chord", p->chord, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/", "t_end", p->t_end, err);
-  return rc;
-}
-
-static int write_footer(ae_h5 *h, const ae_run_result *res, const ae_model *m,
-                        const ae_events *ev, ae_error *err) {
-  int rc = ae_h5_group(h, "/run", err);
-  const ae_sim_stats *st = &res->stats;
-  if (!rc) rc = ae_h5_attr_double(h, "/run", "t_reached", res->t_reached, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/run", "wall_seconds", res->wall_seconds, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/run", "steps", st->steps, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/run", "rhs_evals", st->rhs_evals + st->lin_rhs_evals, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/run", "jac_evals", st->jac_evals, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/run", "newton_iters", st->newton_iters, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/run", "newton_conv_fails", st->newton_conv_fails, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/run", "err_test_fails", st->err_test_fails, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/run", "last_step", st->h_last, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/run", "peak_abs_x", res->peak_abs_x, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/run", "peak_abs_theta", res->peak_abs_theta, err);
-  size_t n = ae_model_nstates(m);
-  if (!rc) rc = ae_h5_write_doubles(h, "/run/final_state", 1, &n, res->y_final, "",
-                                    "state at t_reached, in the order of /run/state_names", err);
-  const char *names[AE_RUN_MAX_STATES];
-  for (size_t i = 0; i < n; i++) names[i] = res->state_names[i];
-  if (!rc) rc = ae_h5_write_strings(h, "/run/state_names", n, names, "state names", err);
-  if (!rc && ev) rc = ae_events_write(ev, h, "/events", err);
-  return rc;
+  return ae_output_run_sample(s->out, s->row, err);
 }
 
 static void copy_events(ae_run_result *res, const ae_events *ev) {
@@ -97,7 +56,7 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   res->t_end = p->t_end;
   ae_polar *polar = NULL;
   ae_model *m = NULL;
-  ae_h5 *h = NULL;
+  ae_output *out = NULL;
   double *buf = NULL;
   int rc = ae_scenario_make_polar(s, &polar, err);
   if (!rc) rc = ae_model_create(p, polar, &m, err);
@@ -124,26 +83,10 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
     snprintf(res->state_names[i], sizeof res->state_names[i], "%s", ae_model_state_name(m, i));
 
   const char *path = output_path && *output_path ? output_path : p->output_path;
-  rc = ae_h5_create(path, &h, err);
-  if (!rc) rc = write_header(h, s, m, polar, err);
-  /* Trajectory channels: time, the states, the derived outputs. */
-  ae_channel *ch = calloc(1 + n + n_out, sizeof *ch);
-  if (!rc && !ch) rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-  ae_h5_table *table = NULL;
-  if (!rc) {
-    ch[0] = (ae_channel){"time", "s", "simulated time"};
-    for (size_t i = 0; i < n; i++)
-      ch[1 + i] = (ae_channel){ae_model_state_name(m, i), ae_model_state_units(m, i), "state"};
-    for (size_t i = 0; i < n_out; i++) ch[1 + n + i] = *ae_model_output_channel(m, i);
-    rc = ae_h5_table_create(h, "/trajectory", ch, 1 + n + n_out, &table, err);
-  }
-  free(ch);
-  if (rc) {
-    if (h) ae_h5_abandon(h);
-    h = NULL;
-    goto done;
-  }
-  sampler smp = {.model = m, .table = table, .row = row, .n_states = n, .n_out = n_out, .res = res};
+  /* The /trajectory rows are sample()'s: time, the states, the derived outputs. */
+  rc = ae_output_run_open(path, s, m, polar, &out, err);
+  if (rc) goto done;
+  sampler smp = {.model = m, .out = out, .row = row, .n_states = n, .n_out = n_out, .res = res};
   ae_sim_observer inner = {.user = &smp, .sample = sample}, obs;
   ae_events_observer(ev, &inner, &obs);
   ae_sim_options o;
@@ -161,18 +104,18 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   ae_events_finish(ev, res->t_reached, res->y_final, p->t_end);
   copy_events(res, ev);
   ae_error foot_err;
-  int foot_rc = write_footer(h, res, m, ev, &foot_err);
+  int foot_rc = ae_output_run_finish(out, res, ev, &foot_err);
   if (run_rc == AE_OK && foot_rc == AE_OK) {
-    rc = ae_h5_close(h, AE_H5_COMPLETE, NULL, err);
+    rc = ae_output_close(out, NULL, err);
   } else {
     char msg[1200];
     ae_error_format(run_rc ? &run_err : &foot_err, msg, sizeof msg);
     rc = run_rc ? run_rc : foot_rc;
     if (err) *err = run_rc ? run_err : foot_err;
     ae_error tmp;
-    ae_h5_close(h, AE_H5_FAILED, msg, &tmp);
+    ae_output_close(out, msg, &tmp);
   }
-  h = NULL;
+  out = NULL;
   snprintf(res->output_path, sizeof res->output_path, "%s", path);
 done:
   ae_events_free(ev);

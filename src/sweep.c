@@ -7,10 +7,10 @@
 #include <string.h>
 #include <time.h>
 
-#include "aesim/h5out.h"
 #include "aesim/model.h"
 #include "aesim/parallel.h"
 #include "aesim/scenario.h"
+#include "output_stream.h"
 
 static double now_seconds(void) {
   struct timespec ts;
@@ -47,7 +47,7 @@ typedef struct sweep_ctx {
   const ae_sweep_options *o;
   sweep_job *jobs;
   size_t n_jobs;
-  ae_h5 *h;            /* may be NULL */
+  ae_output *out;      /* may be NULL: no file */
   int io_failed;
   ae_error io_err;
   const ae_model *names; /* a model of the first value: state names and units */
@@ -135,99 +135,18 @@ static void sweep_job_fn(void *ctx, size_t i) {
 
 /* ---------------------------------------------------------------- file */
 
-static int write_trajectory(sweep_ctx *c, size_t i, ae_error *err) {
-  sweep_job *j = &c->jobs[i];
-  char g[64], t[96];
-  snprintf(g, sizeof g, "/sweep/runs/%04zu", i);
-  snprintf(t, sizeof t, "%s/trajectory", g);
-  size_t nch = 1 + j->n_states;
-  ae_channel *ch = calloc(nch, sizeof *ch);
-  if (!ch) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-  ch[0] = (ae_channel){"time", "s", "simulated time"};
-  for (size_t k = 0; k < j->n_states; k++)
-    ch[1 + k] = (ae_channel){ae_model_state_name(c->names, k), ae_model_state_units(c->names, k),
-                             "state"};
-  ae_h5_table *tab = NULL;
-  int rc = ae_h5_table_create(c->h, t, ch, nch, &tab, err);
-  free(ch);
-  for (size_t k = 0; !rc && k < j->tr.n; k++) rc = ae_h5_table_append(tab, j->tr.data + k * nch, err);
-  if (!rc && j->ev) rc = ae_events_write_peaks(j->ev, c->h, g, err);
-  if (!rc) rc = ae_h5_attr_double(c->h, g, "value", j->row->value, err);
-  if (!rc) rc = ae_h5_attr_int(c->h, g, "direction", j->row->direction, err);
-  if (!rc) rc = ae_h5_attr_string(c->h, g, "verdict", ae_verdict_name(j->row->verdict), err);
-  return rc;
-}
-
 /* On the calling thread: write what the run left, free it, report progress. */
 static void sweep_done(void *ctx, size_t i, size_t n_done) {
   sweep_ctx *c = ctx;
   sweep_job *j = &c->jobs[i];
-  if (c->h && c->o->trajectories && !c->io_failed && write_trajectory(c, i, &c->io_err))
+  if (c->out && c->o->trajectories && !c->io_failed &&
+      ae_output_sweep_run(c->out, i, j->row, c->names, j->tr.data, j->tr.n, j->ev, &c->io_err))
     c->io_failed = 1;
   free(j->tr.data);
   j->tr = (traj){0};
   ae_events_free(j->ev);
   j->ev = NULL;
   if (c->o->progress) c->o->progress(c->o->progress_user, n_done, c->n_jobs);
-}
-
-static int write_rows(const ae_sweep_result *r, ae_h5 *h, ae_error *err) {
-  static const ae_channel ch[] = {
-      {"index", "-", "row number"},
-      {"value", "param units", "value of the swept parameter (root attribute param_units)"},
-      {"direction", "-", "+1 up sweep, -1 down sweep"},
-      {"verdict", "-", "verdict code (docs/output.md)"},
-      {"settled", "-", "1 if the verdict settled before t_end"},
-      {"amplitude_x", "m", "half peak-to-peak of x over the last cycle"},
-      {"amplitude_theta", "rad", "half peak-to-peak of theta over the last cycle"},
-      {"mean_x", "m", "mid-point of x over the last cycle"},
-      {"mean_theta", "rad", "mid-point of theta over the last cycle"},
-      {"frequency_hz", "Hz", "measured frequency"},
-      {"growth_rate", "1/s", "measured envelope growth rate"},
-      {"growth_rate_se", "1/s", "its standard error"},
-      {"t_reached", "s", "time the run stopped at"},
-      {"steps", "-", "CVODE steps"},
-      {"status", "-", "0, or the run's failure code (ae_status)"},
-  };
-  enum { NCH = sizeof ch / sizeof ch[0] };
-  ae_h5_table *t = NULL;
-  int rc = ae_h5_table_create(h, "/sweep/rows", ch, NCH, &t, err);
-  for (size_t i = 0; !rc && i < r->n_rows; i++) {
-    const ae_sweep_row *w = &r->rows[i];
-    double row[NCH] = {(double)i, w->value, w->direction, w->verdict, w->settled,
-                       w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta,
-                       w->frequency_hz, w->growth_rate, w->growth_rate_se, w->t_reached,
-                       (double)w->steps, w->status};
-    rc = ae_h5_table_append(t, row, err);
-  }
-  const char **v = rc ? NULL : malloc((r->n_rows + 1) * sizeof *v);
-  if (!rc && !v) rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-  for (size_t i = 0; !rc && i < r->n_rows; i++) v[i] = ae_verdict_name(r->rows[i].verdict);
-  if (!rc) rc = ae_h5_write_strings(h, "/sweep/verdicts", r->n_rows, v, "verdict of each row", err);
-  free(v);
-  return rc;
-}
-
-static int write_header(ae_h5 *h, const ae_scenario *s, const ae_sweep_result *r, ae_error *err) {
-  int rc = ae_h5_attr_string(h, "/", "kind", "sweep", err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario_name", ae_scenario_name(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario_path", ae_scenario_path(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario", ae_scenario_text(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "aero_model", r->aero_model, err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "polar", r->polar, err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "param", r->param, err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "param_units", r->units, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/", "continuation", r->continuation, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/", "both_directions", r->both_directions, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/", "values_from", r->from, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/", "values_to", r->to, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/", "values_count", (int64_t)r->n, err);
-  const ae_params *p = ae_scenario_params(s);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "speed_units", ae_params_speed_units(p), err);
-  if (!rc) rc = ae_h5_attr_double(h, "/", "speed_unit", p->speed_unit, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/", "chord", p->chord, err);
-  if (!rc) rc = ae_h5_group(h, "/sweep", err);
-  return rc;
 }
 
 /* ---------------------------------------------------------------- values */
@@ -309,19 +228,6 @@ static void find_hysteresis(ae_sweep_result *r, const sweep_value *v) {
 
 /* ---------------------------------------------------------------- public */
 
-/* Failed runs: the file is then marked failed, with the first failure as the reason. */
-static size_t failures(size_t n, const ae_sweep_row *rows, char *why, size_t size) {
-  size_t k = 0, first = n;
-  for (size_t i = 0; i < n; i++)
-    if (rows[i].status) {
-      if (first == n) first = i;
-      k++;
-    }
-  if (k) snprintf(why, size, "%zu of %zu runs failed; the first (row %zu, value %.10g): %s", k, n,
-                  first, rows[first].value, rows[first].error);
-  return k;
-}
-
 static void run_chain(sweep_ctx *c) {
   for (size_t i = 0; i < c->n_jobs; i++) {
     sweep_job *j = &c->jobs[i];
@@ -396,10 +302,7 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
   }
   if (!rc) rc = setup_jobs(&c, r, v, N, buf, err);
   c.names = names;
-  if (!rc && output_path) {
-    rc = ae_h5_create(output_path, &c.h, err);
-    if (!rc) rc = write_header(c.h, base, r, err);
-  }
+  if (!rc && output_path) rc = ae_output_sweep_open(output_path, base, r, &c.out, err);
   if (!rc) {
     if (r->continuation) run_chain(&c);
     else rc = ae_parallel_run(c.n_jobs, o->jobs, sweep_job_fn, sweep_done, &c, err);
@@ -412,18 +315,9 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
     find_hysteresis(r, v);
     r->wall_seconds = now_seconds() - t0;
   }
-  if (c.h) {
-    if (!rc) rc = write_rows(r, c.h, err);
-    if (!rc) rc = ae_h5_attr_double(c.h, "/sweep", "wall_seconds", r->wall_seconds, err);
-    if (!rc) rc = ae_h5_attr_double(c.h, "/sweep", "hysteresis_from", r->hysteresis_from, err);
-    if (!rc) rc = ae_h5_attr_double(c.h, "/sweep", "hysteresis_to", r->hysteresis_to, err);
-    char why[512];
-    if (!rc && failures(r->n_rows, r->rows, why, sizeof why))
-      rc = ae_h5_close(c.h, AE_H5_FAILED, why, err);
-    else if (!rc)
-      rc = ae_h5_close(c.h, AE_H5_COMPLETE, NULL, err);
-    else
-      ae_h5_abandon(c.h);
+  if (c.out) {
+    if (!rc) rc = ae_output_sweep_close(c.out, r, err);
+    else ae_output_abandon(c.out);
   }
   for (size_t i = 0; c.jobs && i < c.n_jobs; i++) {
     free(c.jobs[i].tr.data);

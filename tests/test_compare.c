@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "aesim/compare.h"
+#include "aesim/output.h"
 #include "aesim/scenario.h"
 #include "aesim/sweep.h"
 #include "check.h"
@@ -88,7 +89,7 @@ static void test_lee(void) {
            same_double(r[0]->rows[i].linear_growth_rate, r[1]->rows[i].linear_growth_rate);
   CHECK(same, "compare: --jobs 1 and --jobs 2 bit-identical");
   char out[] = "/tmp/aesim_test_compare.h5";
-  CHECK(ae_compare_write(r[1], s, out, &err) == 0, "write the compare file");
+  CHECK(ae_output_compare(out, s, r[1], &err) == 0, "write the compare file");
   check_file(out, "compare", "/compare/rows/linear_growth_rate", "1/s");
   remove(out);
   ae_compare_free(r[0]);

@@ -98,8 +98,6 @@ AE_API int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
                               ae_compare_result **out, ae_error *err);
 AE_API void ae_compare_free(ae_compare_result *r);
 
-/* Write the kind = compare file (docs/output.md). Main thread only. */
-AE_API int ae_compare_write(const ae_compare_result *r, const ae_scenario *s, const char *path,
-                            ae_error *err);
+/* The kind = compare file: ae_output_compare (output.h). */
 
 #endif

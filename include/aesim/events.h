@@ -19,15 +19,14 @@
  * end a run as soon as its verdict is settled; [run] t_end always bounds it.
  *
  * An ae_events object is fed by one integration (its observer) from one thread; it holds no
- * global state and touches no file (ae_events_write is called by whoever owns the HDF5
- * file, on the one thread allowed to use HDF5). */
+ * global state and touches no file: the output module (output.h) writes its /events group
+ * from the accessors below. */
 #ifndef AESIM_EVENTS_H
 #define AESIM_EVENTS_H
 
 #include <stddef.h>
 #include "aesim/api.h"
 #include "aesim/error.h"
-#include "aesim/h5out.h"
 #include "aesim/model.h"
 #include "aesim/polar.h"
 #include "aesim/scenario.h"
@@ -159,11 +158,5 @@ AE_API int ae_events_simulate(const ae_model *m, const double *y0, const ae_sim_
                               const ae_events_config *c, const ae_sim_observer *inner,
                               ae_events **out, double *y_final, ae_sim_stats *st,
                               ae_error *err);
-
-/* Write group (e.g. "/events"): its attributes and the peaks and envelope tables
- * (docs/output.md). Main thread only (HDF5). */
-AE_API int ae_events_write(const ae_events *ev, ae_h5 *h, const char *group, ae_error *err);
-/* Only the peaks table, at group/peaks (sweep trajectories). */
-AE_API int ae_events_write_peaks(const ae_events *ev, ae_h5 *h, const char *group, ae_error *err);
 
 #endif

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "aesim/compare.h"
+#include "aesim/output.h"
 #include "aesim/parallel.h"
 #include "aesim/scenario.h"
 #include "cli.h"
@@ -197,7 +198,7 @@ int cli_compare(int argc, char **argv) {
   if (!status) {
     if (a.c.output) snprintf(out, sizeof out, "%s", a.c.output);
     else cli_default_output(a.c.scenario, "compare", out, sizeof out);
-    status = ae_compare_write(r, s, out, &err);
+    status = ae_output_compare(out, s, r, &err);
     if (!status) written = out;
   }
   /* A failed nonlinear run is exit 3, with the file written and marked failed. */

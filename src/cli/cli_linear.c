@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aesim/h5out.h"
 #include "aesim/linear.h"
+#include "aesim/output.h"
 #include "aesim/scenario.h"
 #include "cli.h"
 #include "json.h"
@@ -62,92 +62,6 @@ static int parse_args(int argc, char **argv, linear_args *a) {
   int rc = cli_parse_args(argc, argv, &spec, &a->c);
   if (!rc && !a->have_speeds) return cli_usage_error("linear", "--speeds U0:U1:N is required");
   return rc;
-}
-
-static int write_h5(const char *path, const ae_scenario *s, const ae_linear_report *r,
-                    ae_error *err) {
-  const ae_params *p = ae_scenario_params(s);
-  const ae_linear_numbers *d = &r->numbers;
-  size_t N = r->n_speeds, n = r->n_modes, K = r->n_critical;
-  ae_h5 *h = NULL;
-  int rc = ae_h5_create(path, &h, err);
-  if (rc) return rc;
-  double *buf = calloc(8 * K + 8, sizeof *buf);
-  int64_t *ibuf = calloc(N + K + 1, sizeof *ibuf);
-  const char **names = calloc(K + 1, sizeof *names);
-  if (!buf || !ibuf || !names) {
-    rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-    goto done;
-  }
-  for (size_t i = 0; i < N; i++) ibuf[i] = r->equilibrium_found[i];
-  const char *su = ae_params_speed_units(p);
-  size_t dims[2] = {N, n};
-  rc = ae_h5_attr_string(h, "/", "kind", "linear", err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario_name", ae_scenario_name(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario_path", ae_scenario_path(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "scenario", ae_scenario_text(s), err);
-  if (!rc) rc = ae_h5_attr_string(h, "/", "speed_units", su, err);
-  if (!rc) rc = ae_h5_attr_int(h, "/", "nondimensional", p->nondimensional, err);
-  if (!rc) rc = ae_h5_group(h, "/linear", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/speed", 1, dims, r->speed, su, "wind speed in the scenario's units", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/speed_mps", 1, dims, r->speed_mps, "m/s", "wind speed", err);
-  if (!rc) rc = ae_h5_write_ints(h, "/linear/equilibrium_found", N, ibuf, "1 where a static equilibrium was found", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/equilibrium_theta", 1, dims, r->equilibrium_theta, "rad", "pitch at the equilibrium", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/eigenvalue_re", 2, dims, r->eigenvalue_re, "rad/s", "Re lambda of tracked mode k (column)", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/eigenvalue_im", 2, dims, r->eigenvalue_im, "rad/s", "Im lambda of tracked mode k", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/frequency_hz", 2, dims, r->frequency_hz, "Hz", "|Im lambda|/(2 pi)", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/damping_ratio", 2, dims, r->damping_ratio, "-", "-Re lambda/|lambda|", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/amplitude_ratio", 2, dims, r->amplitude_ratio, "-", "|x|/(b|theta|) of the mode shape", err);
-  if (!rc) rc = ae_h5_write_doubles(h, "/linear/phase_deg", 2, dims, r->phase_deg, "deg", "phase of x relative to theta", err);
-  if (!rc) rc = ae_h5_write_strings(h, "/linear/mode_label", n, r->mode_label, "label of each tracked mode at the first speed", err);
-  if (!rc) rc = ae_h5_group(h, "/linear/critical", err);
-  if (!rc && K > 0) {
-    double *cs = buf, *cm = cs + K, *cf = cm + K, *cp = cf + K, *ca = cp + K, *chf = ca + K;
-    for (size_t k = 0; k < K; k++) {
-      const ae_critical *c = &r->critical[k].c;
-      names[k] = ae_critical_type_name(c->type);
-      cm[k] = c->U;
-      cs[k] = r->critical[k].speed;
-      cf[k] = c->frequency_hz;
-      cp[k] = c->phase_deg;
-      ca[k] = c->amplitude_ratio;
-      chf[k] = c->heave_fraction;
-      ibuf[k] = (int64_t)c->mode;
-    }
-    size_t dk[1] = {K};
-    rc = ae_h5_write_strings(h, "/linear/critical/type", K, names, "flutter, divergence, galloping, torsional_galloping, polar_range_limit", err);
-    if (!rc) rc = ae_h5_write_doubles(h, "/linear/critical/speed", 1, dk, cs, su, "critical speed", err);
-    if (!rc) rc = ae_h5_write_doubles(h, "/linear/critical/speed_mps", 1, dk, cm, "m/s", "critical speed", err);
-    if (!rc) rc = ae_h5_write_doubles(h, "/linear/critical/frequency_hz", 1, dk, cf, "Hz", "frequency of the critical mode", err);
-    if (!rc) rc = ae_h5_write_doubles(h, "/linear/critical/phase_deg", 1, dk, cp, "deg", "phase of x relative to theta", err);
-    if (!rc) rc = ae_h5_write_doubles(h, "/linear/critical/amplitude_ratio", 1, dk, ca, "-", "|x|/(b|theta|)", err);
-    if (!rc) rc = ae_h5_write_doubles(h, "/linear/critical/heave_fraction", 1, dk, chf, "-", "m|x|^2/(m|x|^2 + J|theta|^2)", err);
-    if (!rc) rc = ae_h5_write_ints(h, "/linear/critical/mode", K, ibuf, "tracked mode index", err);
-    for (size_t k = 0; k < K; k++) {
-      ibuf[k] = r->critical[k].c.fold;
-      cs[k] = r->critical[k].uncertainty;
-    }
-    if (!rc) rc = ae_h5_write_ints(h, "/linear/critical/fold", K, ibuf,
-                                   "1: end of the equilibrium branch (imperfect divergence)", err);
-    if (!rc) rc = ae_h5_write_doubles(h, "/linear/critical/uncertainty", 1, dk, cs, su,
-                                      "half width of the final bracket in speed", err);
-  }
-  if (!rc) rc = ae_h5_attr_double(h, "/linear", "pk_flutter_speed_mps", r->pk_flutter_speed_mps, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/linear", "mass_parameter", d->mass_parameter, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/linear", "scruton_x", d->scruton_x, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/linear", "scruton_theta", d->scruton_theta, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/linear", "f_x_hz", d->f_x_hz, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/linear", "f_theta_hz", d->f_theta_hz, err);
-  if (!rc) rc = ae_h5_attr_double(h, "/linear", "divergence_formula_mps", d->divergence_formula_mps, err);
-done:
-  free(buf);
-  free(ibuf);
-  free(names);
-  if (rc) {
-    ae_h5_abandon(h);
-    return rc;
-  }
-  return ae_h5_close(h, AE_H5_COMPLETE, NULL, err);
 }
 
 static void print_table(const ae_scenario *s, const ae_linear_report *r) {
@@ -305,7 +219,7 @@ int cli_linear(int argc, char **argv) {
   char out[1100];
   if (a.c.output) snprintf(out, sizeof out, "%s", a.c.output);
   else cli_default_output(a.c.scenario, "linear", out, sizeof out);
-  status = write_h5(out, s, r, &err);
+  status = ae_output_linear(out, s, r, &err);
   if (status) goto done;
   if (a.c.json) print_json(s, r, out);
   else {

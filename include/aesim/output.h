@@ -1,0 +1,34 @@
+/* aesim — the output module: the HDF5 result files (docs/output.md).
+ *
+ * Every file aesim writes is laid out in one place (src/output.c): the root attributes,
+ * written once for every kind (program, version, kind, the scenario, the aerodynamic model
+ * and polar), then the kind's groups, tables and datasets, each declared as channels
+ * (channel.h: name, units, description).
+ *
+ * A file is written as FINAL.partial and renamed to FINAL when complete. A result with
+ * failed runs is still renamed, with the root attribute status = "failed" and failure =
+ * the first failure. An error while writing removes the partial file and leaves FINAL as
+ * it was; nothing is created before the result exists, so bad input writes nothing.
+ *
+ * kind = run and kind = sweep are written by ae_run (run.h) and ae_sweep_run (sweep.h)
+ * while their runs go, through the same module; kind = linear and kind = compare from their
+ * finished results, below. HDF5 is not thread-safe: one thread at a time. */
+#ifndef AESIM_OUTPUT_H
+#define AESIM_OUTPUT_H
+
+#include "aesim/api.h"
+#include "aesim/compare.h"
+#include "aesim/error.h"
+#include "aesim/linear.h"
+#include "aesim/scenario.h"
+
+/* The kind = linear file of a linear report of s. */
+AE_API int ae_output_linear(const char *path, const ae_scenario *s, const ae_linear_report *r,
+                            ae_error *err);
+
+/* The kind = compare file of a comparison of s. Returns AE_OK also when some runs failed
+ * (the file then says status = "failed"); an error is one of writing. */
+AE_API int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_result *r,
+                             ae_error *err);
+
+#endif

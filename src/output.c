@@ -1,0 +1,692 @@
+/* aesim — the output module: the layout of every result file (docs/output.md).
+ *
+ * Each kind of file (run, linear, compare, sweep) is described here and nowhere else: its
+ * root attributes, its groups, and its tables and datasets as declared channels (ae_channel:
+ * name, units, description) with a function that gives row i of them. A handful of generic
+ * writers turn those declarations into HDF5 through h5out (which owns the FINAL.partial /
+ * status / rename protocol); the kinds differ only in what they declare.
+ *
+ * run and sweep files are written while their runs go (output_stream.h: a run's trajectory
+ * is appended sample by sample, a sweep's trajectories as each run finishes), linear and
+ * compare files from the finished result (aesim/output.h). Every file is opened by
+ * open_file, the one place the root attributes are written.
+ *
+ * HDF5 serial is not thread-safe: the callers use this module from one thread only. */
+#include "aesim/output.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aesim/h5out.h"
+#include "output_stream.h"
+
+#define COUNT(a) (sizeof(a) / sizeof(a)[0])
+
+struct ae_output {
+  ae_h5 *h;
+  ae_h5_table *trajectory; /* kind = run: the table rows are appended to */
+};
+
+static int nomem(ae_error *err, const char *what) {
+  return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory (%s)", what);
+}
+
+/* ---------------------------------------------------------------- declarations */
+
+/* One attribute: its name and a value of one of the three types the schema uses. */
+typedef enum out_type { OUT_STR, OUT_F64, OUT_I64 } out_type;
+typedef struct out_attr {
+  const char *name;
+  out_type type;
+  const char *s;
+  double d;
+  int64_t i;
+} out_attr;
+#define STR(n, v) {.name = (n), .type = OUT_STR, .s = (v)}
+#define F64(n, v) {.name = (n), .type = OUT_F64, .d = (v)}
+#define I64(n, v) {.name = (n), .type = OUT_I64, .i = (int64_t)(v)}
+
+/* Row i of a table or dataset group: the value of each declared channel, in order. */
+typedef void (*out_row_fn)(const void *src, size_t i, double *row);
+/* String i of a string dataset. */
+typedef const char *(*out_str_fn)(const void *src, size_t i);
+
+/* A fixed-size 1-D dataset: a channel, stored as float64 or (counts, flags, indices) int64. */
+typedef enum out_store { STORE_F64, STORE_I64 } out_store;
+typedef struct out_dataset {
+  ae_channel ch;
+  out_store store;
+} out_dataset;
+
+/* ---------------------------------------------------------------- generic writers */
+
+static void join(char *buf, size_t size, const char *group, const char *name) {
+  snprintf(buf, size, "%s/%s", strcmp(group, "/") ? group : "", name);
+}
+
+static int put_attrs(ae_h5 *h, const char *obj, const out_attr *a, size_t n, ae_error *err) {
+  int rc = AE_OK;
+  for (size_t k = 0; !rc && k < n; k++) {
+    switch (a[k].type) {
+    case OUT_STR: rc = ae_h5_attr_string(h, obj, a[k].name, a[k].s, err); break;
+    case OUT_F64: rc = ae_h5_attr_double(h, obj, a[k].name, a[k].d, err); break;
+    case OUT_I64: rc = ae_h5_attr_int(h, obj, a[k].name, a[k].i, err); break;
+    }
+  }
+  return rc;
+}
+
+/* A table (extendible, one dataset per channel, h5out.h) of n rows at path. */
+static int put_table(ae_h5 *h, const char *path, const ae_channel *ch, size_t nch, size_t n,
+                     out_row_fn row_of, const void *src, ae_error *err) {
+  double *row = malloc(nch * sizeof *row);
+  if (!row) return nomem(err, path);
+  ae_h5_table *t = NULL;
+  int rc = ae_h5_table_create(h, path, ch, nch, &t, err);
+  for (size_t i = 0; !rc && i < n; i++) {
+    row_of(src, i, row);
+    rc = ae_h5_table_append(t, row, err);
+  }
+  free(row);
+  return rc;
+}
+
+/* Fixed-size datasets group/<channel>, n values each, from the same rows as a table. */
+static int put_datasets(ae_h5 *h, const char *group, const out_dataset *d, size_t nd, size_t n,
+                        out_row_fn row_of, const void *src, ae_error *err) {
+  double *col = malloc((nd * n + nd) * sizeof *col);
+  int64_t *ints = malloc((n + 1) * sizeof *ints);
+  int rc = col && ints ? AE_OK : nomem(err, group);
+  double *row = col ? col + nd * n : NULL;
+  for (size_t i = 0; !rc && i < n; i++) {
+    row_of(src, i, row);
+    for (size_t k = 0; k < nd; k++) col[k * n + i] = row[k];
+  }
+  char path[512];
+  for (size_t k = 0; !rc && k < nd; k++) {
+    join(path, sizeof path, group, d[k].ch.name);
+    if (d[k].store == STORE_F64) {
+      rc = ae_h5_write_doubles(h, path, 1, &n, col + k * n, d[k].ch.units, d[k].ch.description,
+                               err);
+    } else {
+      for (size_t i = 0; i < n; i++) ints[i] = (int64_t)col[k * n + i];
+      rc = ae_h5_write_ints(h, path, n, ints, d[k].ch.description, err);
+    }
+  }
+  free(col);
+  free(ints);
+  return rc;
+}
+
+/* An n × m float64 dataset group/<channel> (row-major v). */
+static int put_matrix(ae_h5 *h, const char *group, const ae_channel *ch, size_t n, size_t m,
+                      const double *v, ae_error *err) {
+  char path[512];
+  join(path, sizeof path, group, ch->name);
+  size_t dims[2] = {n, m};
+  return ae_h5_write_doubles(h, path, 2, dims, v, ch->units, ch->description, err);
+}
+
+static int put_strings(ae_h5 *h, const char *path, size_t n, out_str_fn str_of, const void *src,
+                       const char *description, ae_error *err) {
+  const char **v = malloc((n + 1) * sizeof *v);
+  if (!v) return nomem(err, path);
+  for (size_t i = 0; i < n; i++) v[i] = str_of(src, i);
+  int rc = ae_h5_write_strings(h, path, n, v, description, err);
+  free(v);
+  return rc;
+}
+
+/* Create FINAL.partial with every root attribute: the file layer's schema_version, status,
+ * program and version (ae_h5_create), then what the file is and where it came from (kind,
+ * the scenario; aero_model and polar unless NULL), then the kind's own attributes. The one
+ * place a root attribute is written, so all kinds say the same things the same way. */
+static int open_file(const char *path, const char *kind, const ae_scenario *s,
+                     const char *aero_model, const char *polar, const out_attr *own, size_t n_own,
+                     ae_h5 **out, ae_error *err) {
+  *out = NULL;
+  ae_h5 *h = NULL;
+  int rc = ae_h5_create(path, &h, err);
+  if (rc) return rc;
+  const out_attr common[] = {
+      STR("kind", kind),
+      STR("scenario_name", ae_scenario_name(s)),
+      STR("scenario_path", ae_scenario_path(s)),
+      STR("scenario", ae_scenario_text(s)),
+      STR("aero_model", aero_model),
+      STR("polar", polar),
+  };
+  rc = put_attrs(h, "/", common, aero_model ? COUNT(common) : COUNT(common) - 2, err);
+  if (!rc) rc = put_attrs(h, "/", own, n_own, err);
+  if (rc) {
+    ae_h5_abandon(h);
+    return rc;
+  }
+  *out = h;
+  return AE_OK;
+}
+
+/* Close a file whose writing went well: complete, or failed with the reason (a run failed). */
+static int close_file(ae_h5 *h, const char *failure, ae_error *err) {
+  return ae_h5_close(h, failure ? AE_H5_FAILED : AE_H5_COMPLETE, failure, err);
+}
+
+/* How many of n runs failed (status_of(src, i) != 0) and the first of them. */
+static size_t failed_runs(size_t n, int (*status_of)(const void *, size_t), const void *src,
+                          size_t *first) {
+  size_t k = 0;
+  for (size_t i = 0; i < n; i++)
+    if (status_of(src, i) && !k++) *first = i;
+  return k;
+}
+
+/* The trajectory's columns: time, the states of m and, with outputs, the model's derived
+ * outputs (ae_model_outputs), in that order; free() the result. */
+static ae_channel *trajectory_channels(const ae_model *m, int outputs, size_t *nch) {
+  size_t n = ae_model_nstates(m), n_out = outputs ? ae_model_noutputs(m) : 0;
+  ae_channel *ch = calloc(1 + n + n_out, sizeof *ch);
+  if (!ch) return NULL;
+  ch[0] = (ae_channel){"time", "s", "simulated time"};
+  for (size_t i = 0; i < n; i++)
+    ch[1 + i] = (ae_channel){ae_model_state_name(m, i), ae_model_state_units(m, i), "state"};
+  for (size_t i = 0; i < n_out; i++) ch[1 + n + i] = *ae_model_output_channel(m, i);
+  *nch = 1 + n + n_out;
+  return ch;
+}
+
+/* ---------------------------------------------------------------- the event layer */
+
+static const ae_channel PEAK_CHANNELS[] = {
+    {"time", "s", "time of the turning point (CVODE root of xdot = 0 or thetadot = 0)"},
+    {"dof", "-", "0 = x, 1 = theta"},
+    {"value", "m (dof 0) or rad (dof 1)", "x or theta at the turning point"},
+    {"kind", "-", "+1 maximum, -1 minimum"},
+};
+
+static void peak_row(const void *src, size_t i, double *row) {
+  const ae_peak *p = (const ae_peak *)src + i;
+  const double r[] = {p->t, p->dof, p->value, p->kind};
+  memcpy(row, r, sizeof r);
+}
+
+static const ae_channel ENVELOPE_CHANNELS[] = {
+    {"time", "s", "time of the turning point that completed the half cycle"},
+    {"dof", "-", "0 = x, 1 = theta"},
+    {"amplitude", "m (dof 0) or rad (dof 1)", "half of that half cycle's peak-to-peak"},
+    {"growth_rate", "1/s", "envelope growth rate sigma over the sliding window"},
+    {"growth_rate_se", "1/s", "standard error of sigma"},
+    {"frequency_hz", "Hz", "frequency from the spacing of the turning points"},
+    {"frequency_hz_se", "Hz", "standard error of the frequency"},
+    {"log_decrement", "-", "-sigma*T per cycle"},
+    {"log_decrement_se", "-", "standard error of the log decrement"},
+    {"points", "-", "half cycles in the fit"},
+};
+
+static void envelope_row(const void *src, size_t i, double *row) {
+  const ae_envelope *e = (const ae_envelope *)src + i;
+  const double r[] = {e->t, e->dof, e->amplitude, e->sigma, e->sigma_se, e->frequency_hz,
+                      e->frequency_hz_se, e->log_decrement, e->log_decrement_se,
+                      (double)e->points};
+  memcpy(row, r, sizeof r);
+}
+
+/* group/peaks: the turning points of ev. */
+static int put_peaks(ae_h5 *h, const char *group, const ae_events *ev, ae_error *err) {
+  char path[512];
+  join(path, sizeof path, group, "peaks");
+  return put_table(h, path, PEAK_CHANNELS, COUNT(PEAK_CHANNELS), ae_events_npeaks(ev), peak_row,
+                   ae_events_peaks(ev), err);
+}
+
+/* The /events group (docs/output.md "The /events group"): the verdict and the final
+ * envelope as attributes, the peaks and envelope tables. */
+static int put_events(ae_h5 *h, const char *g, const ae_events *ev, ae_error *err) {
+  const ae_events_summary *s = ae_events_result(ev);
+  const out_attr a[] = {
+      STR("verdict", ae_verdict_name(s->verdict)),
+      I64("verdict_code", s->verdict),
+      I64("settled", s->settled),
+      F64("verdict_time", s->verdict_time),
+      STR("evidence", s->evidence),
+      STR("stop_rule", ae_stop_rule_name(s->stop)),
+      I64("stopped_early", s->stopped_early),
+      STR("primary_dof", s->primary_dof ? "theta" : "x"),
+      F64("growth_rate", s->growth_rate),
+      F64("growth_rate_se", s->growth_rate_se),
+      F64("growth_rate_reduced", s->growth_rate_reduced),
+      F64("growth_rate_reduced_se", s->growth_rate_reduced_se),
+      F64("frequency_hz", s->frequency_hz),
+      F64("frequency_hz_se", s->frequency_hz_se),
+      F64("log_decrement", s->log_decrement),
+      F64("log_decrement_se", s->log_decrement_se),
+      F64("amplitude_x", s->amplitude_x),
+      F64("amplitude_theta", s->amplitude_theta),
+      F64("mean_x", s->mean_x),
+      F64("mean_theta", s->mean_theta),
+      F64("limit_time", s->limit_time),
+      STR("limit", s->limit),
+  };
+  char path[512];
+  join(path, sizeof path, g, "envelope");
+  int rc = ae_h5_group(h, g, err);
+  if (!rc) rc = put_attrs(h, g, a, COUNT(a), err);
+  if (!rc) rc = put_peaks(h, g, ev, err);
+  if (!rc)
+    rc = put_table(h, path, ENVELOPE_CHANNELS, COUNT(ENVELOPE_CHANNELS), ae_events_nenvelope(ev),
+                   envelope_row, ae_events_envelope(ev), err);
+  return rc;
+}
+
+/* ---------------------------------------------------------------- kind = run */
+
+int ae_output_run_open(const char *path, const ae_scenario *s, const ae_model *m,
+                       const ae_polar *polar, ae_output **out, ae_error *err) {
+  *out = NULL;
+  const ae_params *p = ae_scenario_params(s);
+  const out_attr own[] = {F64("U", p->U), F64("chord", p->chord), F64("t_end", p->t_end)};
+  ae_output *o = calloc(1, sizeof *o);
+  if (!o) return nomem(err, "output file");
+  int rc = open_file(path, "run", s, ae_model_aero_name(m), ae_polar_name(polar), own,
+                     COUNT(own), &o->h, err);
+  size_t nch = 0;
+  ae_channel *ch = rc ? NULL : trajectory_channels(m, 1, &nch);
+  if (!rc && !ch) rc = nomem(err, "trajectory channels");
+  if (!rc) rc = ae_h5_table_create(o->h, "/trajectory", ch, nch, &o->trajectory, err);
+  free(ch);
+  if (rc) {
+    ae_output_abandon(o);
+    return rc;
+  }
+  *out = o;
+  return AE_OK;
+}
+
+int ae_output_run_sample(ae_output *o, const double *row, ae_error *err) {
+  return ae_h5_table_append(o->trajectory, row, err);
+}
+
+int ae_output_run_finish(ae_output *o, const ae_run_result *res, const ae_events *ev,
+                         ae_error *err) {
+  ae_h5 *h = o->h;
+  const ae_sim_stats *st = &res->stats;
+  const out_attr a[] = {
+      F64("t_reached", res->t_reached),
+      F64("wall_seconds", res->wall_seconds),
+      I64("steps", st->steps),
+      I64("rhs_evals", st->rhs_evals + st->lin_rhs_evals),
+      I64("jac_evals", st->jac_evals),
+      I64("newton_iters", st->newton_iters),
+      I64("newton_conv_fails", st->newton_conv_fails),
+      I64("err_test_fails", st->err_test_fails),
+      F64("last_step", st->h_last),
+      F64("peak_abs_x", res->peak_abs_x),
+      F64("peak_abs_theta", res->peak_abs_theta),
+  };
+  size_t n = res->n_states;
+  const char *names[AE_RUN_MAX_STATES];
+  for (size_t i = 0; i < n; i++) names[i] = res->state_names[i];
+  int rc = ae_h5_group(h, "/run", err);
+  if (!rc) rc = put_attrs(h, "/run", a, COUNT(a), err);
+  if (!rc)
+    rc = ae_h5_write_doubles(h, "/run/final_state", 1, &n, res->y_final, "",
+                             "state at t_reached, in the order of /run/state_names", err);
+  if (!rc) rc = ae_h5_write_strings(h, "/run/state_names", n, names, "state names", err);
+  if (!rc && ev) rc = put_events(h, "/events", ev, err);
+  return rc;
+}
+
+int ae_output_close(ae_output *o, const char *failure, ae_error *err) {
+  int rc = close_file(o->h, failure, err);
+  free(o);
+  return rc;
+}
+
+void ae_output_abandon(ae_output *o) {
+  if (!o) return;
+  if (o->h) ae_h5_abandon(o->h);
+  free(o);
+}
+
+/* ---------------------------------------------------------------- kind = linear */
+
+/* Attributes of /linear: the p-k prediction and seed 002's numbers. */
+static int put_linear_numbers(ae_h5 *h, const ae_linear_report *r, ae_error *err) {
+  const ae_linear_numbers *d = &r->numbers;
+  const out_attr a[] = {
+      F64("pk_flutter_speed_mps", r->pk_flutter_speed_mps),
+      F64("mass_parameter", d->mass_parameter),
+      F64("scruton_x", d->scruton_x),
+      F64("scruton_theta", d->scruton_theta),
+      F64("f_x_hz", d->f_x_hz),
+      F64("f_theta_hz", d->f_theta_hz),
+      F64("divergence_formula_mps", d->divergence_formula_mps),
+  };
+  return put_attrs(h, "/linear", a, COUNT(a), err);
+}
+
+static void linear_speed_row(const void *src, size_t i, double *row) {
+  const ae_linear_report *r = src;
+  const double v[] = {r->speed[i], r->speed_mps[i], r->equilibrium_found[i],
+                      r->equilibrium_theta[i]};
+  memcpy(row, v, sizeof v);
+}
+
+static void linear_critical_row(const void *src, size_t i, double *row) {
+  const ae_linear_report_critical *k = (const ae_linear_report_critical *)src + i;
+  const ae_critical *c = &k->c;
+  const double v[] = {k->speed, c->U, c->frequency_hz, c->phase_deg, c->amplitude_ratio,
+                      c->heave_fraction, (double)c->mode, c->fold, k->uncertainty};
+  memcpy(row, v, sizeof v);
+}
+
+static const char *linear_critical_type(const void *src, size_t i) {
+  return ae_critical_type_name(((const ae_linear_report_critical *)src)[i].c.type);
+}
+
+static const char *linear_mode_label(const void *src, size_t i) {
+  return ((const char *const *)src)[i];
+}
+
+int ae_output_linear(const char *path, const ae_scenario *s, const ae_linear_report *r,
+                     ae_error *err) {
+  const ae_params *p = ae_scenario_params(s);
+  const char *su = ae_params_speed_units(p);
+  const out_attr own[] = {STR("speed_units", su), I64("nondimensional", p->nondimensional)};
+  const out_dataset speeds[] = {
+      {{"speed", su, "wind speed in the scenario's units"}, STORE_F64},
+      {{"speed_mps", "m/s", "wind speed"}, STORE_F64},
+      {{"equilibrium_found", "-", "1 where a static equilibrium was found"}, STORE_I64},
+      {{"equilibrium_theta", "rad", "pitch at the equilibrium"}, STORE_F64},
+  };
+  const struct {
+    ae_channel ch;
+    const double *v;
+  } modes[] = {
+      {{"eigenvalue_re", "rad/s", "Re lambda of tracked mode k (column)"}, r->eigenvalue_re},
+      {{"eigenvalue_im", "rad/s", "Im lambda of tracked mode k"}, r->eigenvalue_im},
+      {{"frequency_hz", "Hz", "|Im lambda|/(2 pi)"}, r->frequency_hz},
+      {{"damping_ratio", "-", "-Re lambda/|lambda|"}, r->damping_ratio},
+      {{"amplitude_ratio", "-", "|x|/(b|theta|) of the mode shape"}, r->amplitude_ratio},
+      {{"phase_deg", "deg", "phase of x relative to theta"}, r->phase_deg},
+  };
+  const out_dataset critical[] = {
+      {{"speed", su, "critical speed"}, STORE_F64},
+      {{"speed_mps", "m/s", "critical speed"}, STORE_F64},
+      {{"frequency_hz", "Hz", "frequency of the critical mode"}, STORE_F64},
+      {{"phase_deg", "deg", "phase of x relative to theta"}, STORE_F64},
+      {{"amplitude_ratio", "-", "|x|/(b|theta|)"}, STORE_F64},
+      {{"heave_fraction", "-", "m|x|^2/(m|x|^2 + J|theta|^2)"}, STORE_F64},
+      {{"mode", "-", "tracked mode index"}, STORE_I64},
+      {{"fold", "-", "1: end of the equilibrium branch (imperfect divergence)"}, STORE_I64},
+      {{"uncertainty", su, "half width of the final bracket in speed"}, STORE_F64},
+  };
+  size_t N = r->n_speeds, n = r->n_modes, K = r->n_critical;
+  ae_h5 *h = NULL;
+  int rc = open_file(path, "linear", s, NULL, NULL, own, COUNT(own), &h, err);
+  if (rc) return rc;
+  rc = ae_h5_group(h, "/linear", err);
+  if (!rc) rc = put_datasets(h, "/linear", speeds, COUNT(speeds), N, linear_speed_row, r, err);
+  for (size_t k = 0; !rc && k < COUNT(modes); k++)
+    rc = put_matrix(h, "/linear", &modes[k].ch, N, n, modes[k].v, err);
+  if (!rc)
+    rc = put_strings(h, "/linear/mode_label", n, linear_mode_label, r->mode_label,
+                     "label of each tracked mode at the first speed", err);
+  /* With no critical speed the group stays empty (docs/output.md). */
+  if (!rc) rc = ae_h5_group(h, "/linear/critical", err);
+  if (!rc && K > 0)
+    rc = put_strings(h, "/linear/critical/type", K, linear_critical_type, r->critical,
+                     "flutter, divergence, galloping, torsional_galloping, polar_range_limit", err);
+  if (!rc && K > 0)
+    rc = put_datasets(h, "/linear/critical", critical, COUNT(critical), K, linear_critical_row,
+                      r->critical, err);
+  if (!rc) rc = put_linear_numbers(h, r, err);
+  if (rc) {
+    ae_h5_abandon(h);
+    return rc;
+  }
+  return close_file(h, NULL, err);
+}
+
+/* ---------------------------------------------------------------- kind = compare */
+
+static const ae_channel COMPARE_ROW_CHANNELS[] = {
+    {"speed", "scenario speed units", "grid speed (see root attribute speed_units)"},
+    {"U", "m/s", "grid speed in m/s"},
+    {"linear_growth_rate", "1/s", "Re lambda of the critical mode (least stable, Im >= 0)"},
+    {"linear_frequency_hz", "Hz", "Im lambda / 2 pi of the critical mode"},
+    {"growth_rate", "1/s", "nonlinear run: measured envelope growth rate sigma"},
+    {"growth_rate_se", "1/s", "standard error of sigma"},
+    {"growth_rate_reduced", "-", "sigma*b/U, per unit reduced time s = U t / b"},
+    {"frequency_hz", "Hz", "nonlinear run: measured frequency"},
+    {"frequency_hz_se", "Hz", "standard error of the frequency"},
+    {"growth_rate_difference", "-", "(sigma - Re lambda)/|Re lambda|"},
+    {"verdict", "-", "verdict code of the nonlinear run (docs/output.md)"},
+    {"settled", "-", "1 if the verdict settled before t_end"},
+    {"t_reached", "s", "time the nonlinear run stopped at"},
+    {"amplitude_x", "m", "last-cycle half peak-to-peak of x"},
+    {"amplitude_theta", "rad", "last-cycle half peak-to-peak of theta"},
+    {"status", "-", "0, or the run's failure code (ae_status)"},
+};
+
+static void compare_row(const void *src, size_t i, double *row) {
+  const ae_compare_row *w = (const ae_compare_row *)src + i;
+  const ae_compare_run *u = &w->run;
+  const double v[] = {u->speed, u->U, w->linear_growth_rate, w->linear_frequency_hz,
+                      u->growth_rate, u->growth_rate_se, u->growth_rate_reduced,
+                      u->frequency_hz, u->frequency_hz_se,
+                      (u->growth_rate - w->linear_growth_rate) / fabs(w->linear_growth_rate),
+                      u->verdict, u->settled, u->t_reached, u->amplitude_x,
+                      u->amplitude_theta, u->status};
+  memcpy(row, v, sizeof v);
+}
+
+static const char *compare_verdict(const void *src, size_t i) {
+  return ae_verdict_name(((const ae_compare_row *)src)[i].run.verdict);
+}
+
+static int compare_status(const void *src, size_t i) {
+  return ((const ae_compare_row *)src)[i].run.status;
+}
+
+static const ae_channel COMPARE_SEARCH_CHANNELS[] = {
+    {"speed", "scenario speed units", "speed of the search run"},
+    {"U", "m/s", "the same in m/s"},
+    {"growth_rate", "1/s", "measured envelope growth rate"},
+    {"growth_rate_se", "1/s", "its standard error"},
+    {"verdict", "-", "verdict code"},
+};
+
+static void compare_search_row(const void *src, size_t i, double *row) {
+  const ae_compare_run *u = (const ae_compare_run *)src + i;
+  const double v[] = {u->speed, u->U, u->growth_rate, u->growth_rate_se, u->verdict};
+  memcpy(row, v, sizeof v);
+}
+
+static const ae_channel COMPARE_CRITICAL_CHANNELS[] = {
+    {"speed", "scenario speed units", "critical speed of the linear sweep"},
+    {"frequency_hz", "Hz", "frequency of the crossing mode"},
+    {"direction", "-", "+1 destabilising, -1 restabilising"},
+};
+
+static void compare_critical_row(const void *src, size_t i, double *row) {
+  const ae_compare_critical *c = (const ae_compare_critical *)src + i;
+  const double v[] = {c->speed, c->frequency_hz, c->direction};
+  memcpy(row, v, sizeof v);
+}
+
+static const char *compare_critical_type(const void *src, size_t i) {
+  return ((const ae_compare_critical *)src)[i].type;
+}
+
+int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_result *r,
+                      ae_error *err) {
+  const out_attr own[] = {
+      STR("speed_units", ae_params_speed_units(ae_scenario_params(s))),
+      F64("speed_unit", r->speed_unit),
+      STR("perturbation", r->perturbation == AE_PERTURB_MODE ? "mode" : "scenario"),
+      F64("amplitude", r->amplitude),
+      F64("linear_flutter_speed", r->linear_flutter_speed),
+      STR("linear_flutter_type", r->linear_flutter_type),
+      F64("nonlinear_flutter_speed", r->nonlinear_flutter_speed),
+      F64("relative_difference", r->relative_difference),
+      F64("search_tolerance", r->search_width),
+      STR("note", r->note),
+  };
+  ae_h5 *h = NULL;
+  int rc = open_file(path, "compare", s, r->aero_model, r->polar, own, COUNT(own), &h, err);
+  if (rc) return rc;
+  rc = ae_h5_group(h, "/compare", err);
+  if (!rc) rc = ae_h5_attr_double(h, "/compare", "wall_seconds", r->wall_seconds, err);
+  if (!rc)
+    rc = put_table(h, "/compare/rows", COMPARE_ROW_CHANNELS, COUNT(COMPARE_ROW_CHANNELS),
+                   r->n_rows, compare_row, r->rows, err);
+  if (!rc)
+    rc = put_strings(h, "/compare/verdicts", r->n_rows, compare_verdict, r->rows,
+                     "verdict of each row", err);
+  if (!rc)
+    rc = put_table(h, "/compare/search", COMPARE_SEARCH_CHANNELS, COUNT(COMPARE_SEARCH_CHANNELS),
+                   r->n_search, compare_search_row, r->search, err);
+  if (!rc)
+    rc = put_table(h, "/compare/linear_critical", COMPARE_CRITICAL_CHANNELS,
+                   COUNT(COMPARE_CRITICAL_CHANNELS), r->n_critical, compare_critical_row,
+                   r->critical, err);
+  if (!rc)
+    rc = put_strings(h, "/compare/linear_critical_types", r->n_critical, compare_critical_type,
+                     r->critical, "type of each critical speed", err);
+  if (rc) {
+    ae_h5_abandon(h);
+    return rc;
+  }
+  /* Failed runs mark the file failed, with the first one as the reason. */
+  size_t first = 0, k = failed_runs(r->n_rows, compare_status, r->rows, &first);
+  char why[512];
+  if (k)
+    snprintf(why, sizeof why, "%zu of %zu runs failed; the first (speed %.10g): %s", k,
+             r->n_rows, r->rows[first].run.speed, r->rows[first].run.error);
+  return close_file(h, k ? why : NULL, err);
+}
+
+/* ---------------------------------------------------------------- kind = sweep */
+
+int ae_output_sweep_open(const char *path, const ae_scenario *s, const ae_sweep_result *r,
+                         ae_output **out, ae_error *err) {
+  *out = NULL;
+  const ae_params *p = ae_scenario_params(s);
+  const out_attr own[] = {
+      STR("param", r->param),
+      STR("param_units", r->units),
+      I64("continuation", r->continuation),
+      I64("both_directions", r->both_directions),
+      F64("values_from", r->from),
+      F64("values_to", r->to),
+      I64("values_count", r->n),
+      STR("speed_units", ae_params_speed_units(p)),
+      F64("speed_unit", p->speed_unit),
+      F64("chord", p->chord),
+  };
+  ae_output *o = calloc(1, sizeof *o);
+  if (!o) return nomem(err, "output file");
+  int rc = open_file(path, "sweep", s, r->aero_model, r->polar, own, COUNT(own), &o->h, err);
+  if (!rc) rc = ae_h5_group(o->h, "/sweep", err);
+  if (rc) {
+    ae_output_abandon(o);
+    return rc;
+  }
+  *out = o;
+  return AE_OK;
+}
+
+typedef struct traj_rows {
+  const double *data;
+  size_t width;
+} traj_rows;
+
+static void traj_row(const void *src, size_t i, double *row) {
+  const traj_rows *t = src;
+  memcpy(row, t->data + i * t->width, t->width * sizeof *row);
+}
+
+int ae_output_sweep_run(ae_output *o, size_t i, const ae_sweep_row *row, const ae_model *m,
+                        const double *traj, size_t n_traj, const ae_events *ev, ae_error *err) {
+  char g[64], t[96];
+  snprintf(g, sizeof g, "/sweep/runs/%04zu", i);
+  join(t, sizeof t, g, "trajectory");
+  size_t nch = 0;
+  ae_channel *ch = trajectory_channels(m, 0, &nch);
+  if (!ch) return nomem(err, t);
+  traj_rows src = {traj, nch};
+  int rc = put_table(o->h, t, ch, nch, n_traj, traj_row, &src, err);
+  free(ch);
+  const out_attr a[] = {
+      F64("value", row->value),
+      I64("direction", row->direction),
+      STR("verdict", ae_verdict_name(row->verdict)),
+  };
+  if (!rc && ev) rc = put_peaks(o->h, g, ev, err);
+  if (!rc) rc = put_attrs(o->h, g, a, COUNT(a), err);
+  return rc;
+}
+
+static const ae_channel SWEEP_ROW_CHANNELS[] = {
+    {"index", "-", "row number"},
+    {"value", "param units", "value of the swept parameter (root attribute param_units)"},
+    {"direction", "-", "+1 up sweep, -1 down sweep"},
+    {"verdict", "-", "verdict code (docs/output.md)"},
+    {"settled", "-", "1 if the verdict settled before t_end"},
+    {"amplitude_x", "m", "half peak-to-peak of x over the last cycle"},
+    {"amplitude_theta", "rad", "half peak-to-peak of theta over the last cycle"},
+    {"mean_x", "m", "mid-point of x over the last cycle"},
+    {"mean_theta", "rad", "mid-point of theta over the last cycle"},
+    {"frequency_hz", "Hz", "measured frequency"},
+    {"growth_rate", "1/s", "measured envelope growth rate"},
+    {"growth_rate_se", "1/s", "its standard error"},
+    {"t_reached", "s", "time the run stopped at"},
+    {"steps", "-", "CVODE steps"},
+    {"status", "-", "0, or the run's failure code (ae_status)"},
+};
+
+static void sweep_row(const void *src, size_t i, double *row) {
+  const ae_sweep_row *w = (const ae_sweep_row *)src + i;
+  const double v[] = {(double)i, w->value, w->direction, w->verdict, w->settled,
+                      w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta,
+                      w->frequency_hz, w->growth_rate, w->growth_rate_se, w->t_reached,
+                      (double)w->steps, w->status};
+  memcpy(row, v, sizeof v);
+}
+
+static const char *sweep_verdict(const void *src, size_t i) {
+  return ae_verdict_name(((const ae_sweep_row *)src)[i].verdict);
+}
+
+static int sweep_status(const void *src, size_t i) {
+  return ((const ae_sweep_row *)src)[i].status;
+}
+
+int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err) {
+  ae_h5 *h = o->h;
+  const out_attr a[] = {
+      F64("wall_seconds", r->wall_seconds),
+      F64("hysteresis_from", r->hysteresis_from),
+      F64("hysteresis_to", r->hysteresis_to),
+  };
+  int rc = put_table(h, "/sweep/rows", SWEEP_ROW_CHANNELS, COUNT(SWEEP_ROW_CHANNELS), r->n_rows,
+                     sweep_row, r->rows, err);
+  if (!rc)
+    rc = put_strings(h, "/sweep/verdicts", r->n_rows, sweep_verdict, r->rows,
+                     "verdict of each row", err);
+  if (!rc) rc = put_attrs(h, "/sweep", a, COUNT(a), err);
+  if (rc) {
+    ae_output_abandon(o);
+    return rc;
+  }
+  /* Failed runs mark the file failed, with the first one as the reason. */
+  size_t first = 0, k = failed_runs(r->n_rows, sweep_status, r->rows, &first);
+  char why[512];
+  if (k)
+    snprintf(why, sizeof why, "%zu of %zu runs failed; the first (row %zu, value %.10g): %s", k,
+             r->n_rows, first, r->rows[first].value, r->rows[first].error);
+  return ae_output_close(o, k ? why : NULL, err);
+}
