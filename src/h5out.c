@@ -1,4 +1,4 @@
-/* aesim — HDF5 result files (see include/aesim/h5out.h and docs/output.md).
+/* aesim — HDF5 result files (see h5out.h and docs/output.md).
  *
  * On-disk layout produced here:
  *   /                       attributes schema_version (int64), status ("incomplete" while
@@ -31,7 +31,7 @@
  * not thread-safe, so only one thread may use this module at a time. */
 #define _POSIX_C_SOURCE 200809L
 
-#include "aesim/h5out.h"
+#include "h5out.h"
 
 #include <errno.h>
 #include <fcntl.h>

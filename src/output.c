@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aesim/h5out.h"
+#include "h5out.h"
 #include "output_stream.h"
 
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])

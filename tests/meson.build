@@ -18,8 +18,11 @@ unit_tests = {
   'unsteady' : 'test_unsteady.c',
   'gust' : 'test_gust.c',
 }
+# White-box: they link the static aesim_core and may include its internal headers (src/).
+internal_inc = include_directories('../src')
 foreach name, src : unit_tests
-  exe = executable('test_' + name, src, dependencies : aesim_dep)
+  exe = executable('test_' + name, src, dependencies : aesim_dep,
+    include_directories : internal_inc)
   test(name, exe, env : test_env, timeout : 120)
 endforeach
 
@@ -37,7 +40,7 @@ test('plot', bash, args : [files('test_plot.sh'), aesim_exe, meson.project_sourc
   env : test_env, timeout : 120)
 
 # Every public header compiles on its own (built with the test programs).
-public_headers = ['api', 'channel', 'compare', 'error', 'events', 'gust', 'h5out', 'linear', 'model', 'output', 'parallel', 'polar', 'run', 'scenario', 'simulate', 'sweep', 'theodorsen']
+public_headers = ['api', 'channel', 'compare', 'error', 'events', 'gust', 'linear', 'model', 'output', 'parallel', 'polar', 'run', 'scenario', 'simulate', 'sweep', 'theodorsen']
 foreach h : public_headers
   hdr_src = configure_file(input : 'header_test.c.in', output : 'header_' + h + '.c',
     configuration : {'H' : h})

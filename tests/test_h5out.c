@@ -3,7 +3,7 @@
  * temp-file / rename protocol for complete, failed and abandoned files and I/O errors. */
 #define _XOPEN_SOURCE 700
 
-#include "aesim/h5out.h"
+#include "h5out.h" /* internal (src/): tests link the static aesim_core */
 
 #include <ftw.h>
 #include <hdf5.h>

@@ -1,0 +1,73 @@
+/* aesim — HDF5 result files: the library's internal writer layer (not installed). The
+ * layout of each kind of file is the output module's (output.c); this layer provides the
+ * file protocol, groups, attributes, fixed datasets and streamed tables it is made of.
+ *
+ * A file is written under a temporary name (FINAL.partial) and renamed to FINAL only by
+ * ae_h5_close(..., AE_H5_COMPLETE); an interrupted run therefore never leaves a file at
+ * FINAL that looks complete. ae_h5_close(..., AE_H5_FAILED, msg) still renames it, but with
+ * the root attribute status = "failed" and failure = msg, so a reader can always tell.
+ * ae_h5_abandon() removes the temporary file (used when nothing should be written).
+ *
+ * Tables are groups of 1-D chunked, extendible float64 datasets, one per channel, each with
+ * `units` and `description` attributes; rows are buffered and appended a chunk at a time so
+ * memory stays flat in run length.
+ *
+ * HDF5 serial is not thread-safe: only one thread may use this module at a time. */
+#ifndef AESIM_SRC_H5OUT_H
+#define AESIM_SRC_H5OUT_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "aesim/api.h"
+#include "aesim/channel.h"
+#include "aesim/error.h"
+
+typedef enum ae_h5_status { AE_H5_COMPLETE = 0, AE_H5_FAILED = 1 } ae_h5_status;
+
+typedef struct ae_h5 ae_h5;
+typedef struct ae_h5_table ae_h5_table;
+
+/* Create FINAL.partial (truncating it), with the root attributes every aesim file has
+ * from its first byte: schema_version, status = "incomplete", program and version. */
+int ae_h5_create(const char *final_path, ae_h5 **out, ae_error *err);
+
+/* Create a group (and missing parents), e.g. "/linear/modes". */
+int ae_h5_group(ae_h5 *h, const char *path, ae_error *err);
+
+/* Attributes on an existing object (group or dataset path, "/" for the root). */
+int ae_h5_attr_string(ae_h5 *h, const char *obj, const char *name, const char *value,
+                      ae_error *err);
+int ae_h5_attr_double(ae_h5 *h, const char *obj, const char *name, double value,
+                      ae_error *err);
+int ae_h5_attr_int(ae_h5 *h, const char *obj, const char *name, int64_t value,
+                   ae_error *err);
+
+/* Fixed-size float64 array dataset of rank 1 or 2 (dims[0] rows × dims[1] columns),
+ * with units and description attributes (may be NULL → ""). */
+int ae_h5_write_doubles(ae_h5 *h, const char *path, int rank, const size_t *dims,
+                        const double *data, const char *units, const char *description,
+                        ae_error *err);
+int ae_h5_write_ints(ae_h5 *h, const char *path, size_t n, const int64_t *data,
+                     const char *description, ae_error *err);
+/* 1-D dataset of variable-length UTF-8 strings. */
+int ae_h5_write_strings(ae_h5 *h, const char *path, size_t n, const char *const *data,
+                        const char *description, ae_error *err);
+
+/* A table of nch channels under group (created if missing). */
+int ae_h5_table_create(ae_h5 *h, const char *group, const ae_channel *ch, size_t nch,
+                       ae_h5_table **out, ae_error *err);
+int ae_h5_table_append(ae_h5_table *t, const double *row, ae_error *err);
+size_t ae_h5_table_rows(const ae_h5_table *t);
+/* Tables are flushed and closed by ae_h5_close. */
+
+/* Flush and close everything; set status; rename to the final path. msg may be NULL.
+ * Returns the first error met. h is freed in all cases. */
+int ae_h5_close(ae_h5 *h, ae_h5_status status, const char *msg, ae_error *err);
+
+/* Close and delete the temporary file; FINAL is untouched. h is freed. */
+void ae_h5_abandon(ae_h5 *h);
+
+/* The temporary path in use (FINAL.partial). */
+const char *ae_h5_temp_path(const ae_h5 *h);
+
+#endif
