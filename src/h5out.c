@@ -10,8 +10,8 @@
  *   <table group>/<name>    1-D float64, maxdims unlimited, chunks of AE_H5_ROWS rows
  *                           (deflate level 1 when the filter is available), attributes
  *                           units and description (variable-length UTF-8 strings)
- *   other datasets          float64 (rank 1 or 2, attributes units, description),
- *                           int64 (description) or variable-length UTF-8 strings
+ *   other datasets          float64 (rank 1 or 2) or int64 (rank 1), attributes units
+ *                           and description; or variable-length UTF-8 strings
  *                           (description)
  * All strings are H5T_C_S1 / H5T_VARIABLE / H5T_CSET_UTF8 so that h5py reads them as str;
  * the bytes are written as given (UTF-8 is not validated).
@@ -456,11 +456,11 @@ int ae_h5_write_doubles(ae_h5 *h, const char *path, int rank, const size_t *dims
 }
 
 int ae_h5_write_ints(ae_h5 *h, const char *path, size_t n, const int64_t *data,
-                     const char *description, ae_error *err) {
+                     const char *units, const char *description, ae_error *err) {
   int rc = check_dataset_args(h, path, n, data, err, "ae_h5_write_ints");
   if (rc != 0) return rc;
-  dataset_spec s = {path, H5T_STD_I64LE, H5T_NATIVE_INT64, 1, {n, 1}, data, NULL,
-                    description};
+  dataset_spec s = {path, H5T_STD_I64LE, H5T_NATIVE_INT64, 1, {n, 1}, data,
+                    units ? units : "", description};
   return write_dataset(h, &s, err);
 }
 

@@ -47,8 +47,10 @@ int ae_h5_attr_int(ae_h5 *h, const char *obj, const char *name, int64_t value,
 int ae_h5_write_doubles(ae_h5 *h, const char *path, int rank, const size_t *dims,
                         const double *data, const char *units, const char *description,
                         ae_error *err);
+/* 1-D int64 dataset (counts, flags, indices), with units and description as above: every
+ * numeric dataset has both (docs/output.md). */
 int ae_h5_write_ints(ae_h5 *h, const char *path, size_t n, const int64_t *data,
-                     const char *description, ae_error *err);
+                     const char *units, const char *description, ae_error *err);
 /* 1-D dataset of variable-length UTF-8 strings. */
 int ae_h5_write_strings(ae_h5 *h, const char *path, size_t n, const char *const *data,
                         const char *description, ae_error *err);

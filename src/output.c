@@ -113,7 +113,7 @@ static int put_datasets(ae_h5 *h, const char *group, const out_dataset *d, size_
                                err);
     } else {
       for (size_t i = 0; i < n; i++) ints[i] = (int64_t)col[k * n + i];
-      rc = ae_h5_write_ints(h, path, n, ints, d[k].ch.description, err);
+      rc = ae_h5_write_ints(h, path, n, ints, d[k].ch.units, d[k].ch.description, err);
     }
   }
   free(col);

@@ -175,6 +175,22 @@ for got, want in checks: assert abs(got - want) <= 1e-9 * abs(want), (got, want)
 f = [c for c in d['critical'] if c['type'] == 'flutter'][0]
 assert abs(f['speed'] - 13.8027) < 1e-3 and abs(f['frequency_hz'] - 4.5965) < 1e-3, f
 " && ok "linear --json: seed 002 numbers (M_rho, Scruton, lock-in f B/St) to 1e-9 and the flutter entry" || bad "linear dimensionless: $out"
+# docs/output.md: every numeric dataset (float64 and int64) has units and description.
+if /usr/bin/python3 -c "import h5py" 2> /dev/null; then
+  /usr/bin/python3 -c "
+import h5py, sys
+bad = []
+for path in sys.argv[1:]:
+    def check(name, o):
+        if isinstance(o, h5py.Dataset) and o.dtype.kind in 'fiu':
+            bad.extend(f'{path}:/{name} lacks {a}' for a in ('units', 'description') if a not in o.attrs)
+    h5py.File(path, 'r').visititems(check)
+assert not bad, bad
+" "$T/lin.h5" "$T/good.h5" && ok "every numeric dataset of a linear and a run file has units and description" \
+    || bad "numeric datasets without units or description"
+else
+  echo "skip units read-back: /usr/bin/python3 with h5py not available"
+fi
 "$AESIM" linear "$SRC/scenarios/naca0012_below_flutter.ini" --speeds 5:1:3 > /dev/null 2>&1; [ $? -eq 1 ] && ok "linear: decreasing --speeds is a usage error" || bad "linear bad speeds"
 "$AESIM" linear "$SRC/scenarios/naca0012_below_flutter.ini" > /dev/null 2>&1; [ $? -eq 1 ] && ok "linear: missing --speeds is a usage error" || bad "linear missing speeds"
 "$AESIM" linear "$SRC/scenarios/naca0012_below_flutter.ini" --speeds 1:2:3 --set flow.rho=-1 -o "$T/bad.h5" > /dev/null 2> "$T/stderr"

@@ -170,7 +170,7 @@ static void write_main_file(const char *final_path) {
   CHECK(ae_h5_write_doubles(h, "/linear/bad", 3, dims1, freq, NULL, NULL, &err) ==
             AE_ERR_INPUT,
         "rank 3 is AE_ERR_INPUT");
-  CHECK(ae_h5_write_ints(h, "/meta/deep/counts", 5, counts, "event counts", &err) == 0,
+  CHECK(ae_h5_write_ints(h, "/meta/deep/counts", 5, counts, "-", "event counts", &err) == 0,
         "ints with missing parents");
   CHECK(ae_h5_write_strings(h, "/meta/names", 3, names, "dof names", &err) == 0, "strings");
   CHECK(ae_h5_attr_string(h, "/linear/freq", "method", "eigen", &err) == 0,
@@ -282,6 +282,9 @@ static void check_arrays(hid_t f) {
   CHECK(read_string_attr_at(f, "/meta/deep/counts", "description", buf, sizeof buf) == 0 &&
             strcmp(buf, "event counts") == 0,
         "ints description");
+  CHECK(read_string_attr_at(f, "/meta/deep/counts", "units", buf, sizeof buf) == 0 &&
+            strcmp(buf, "-") == 0,
+        "ints units");
 
   hid_t sd = H5Dopen2(f, "/meta/names", H5P_DEFAULT);
   hid_t st = H5Dget_type(sd);
