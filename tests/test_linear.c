@@ -2,6 +2,7 @@
  * eigenproblem of DESIGN.md, and critical speeds located by root-finding against their
  * formulas (divergence, Den Hartog galloping, the typical section's √8). */
 #include <complex.h>
+#include <hdf5.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -10,6 +11,7 @@
 
 #include "aesim/linear.h"
 #include "aesim/model.h"
+#include "aesim/output.h"
 #include "aesim/scenario.h"
 #include "check.h"
 #include "fixture.h"
@@ -232,11 +234,77 @@ static void test_polar_range_limit(void) {
   unbuild(&b);
 }
 
+/* The linear report of the Hodges & Pierce typical section (two dofs, analytic polar, a
+ * grid in U*): speeds in the scenario's units, the √8 divergence in U* beside the formula
+ * √(k_θ/(a c K_M0)) with the moment slope moved to the elastic axis, the exact-Theodorsen
+ * p-k speed through the dimensional round trip (stated 2.18392), the damping ratios from
+ * the eigenvalues; and the kind = linear file written from it. */
+static void test_linear_report(void) {
+  built b = build("[typical_section]\nmu = 20\na_h = -0.2\nx_alpha = 0.1\n"
+                  "r_alpha = 0.4898979485566356\nomega_bar = 0.4\nU_star = 1\n[run]\nt_end = 1\n",
+                  NULL, 0);
+  enum { N = 20 };
+  double speeds[N];
+  for (int i = 0; i < N; i++) speeds[i] = 0.5 + 3.0 * i / (N - 1);
+  ae_linear_report *r = NULL;
+  ae_error err;
+  CHECK(ae_linear_report_run(b.s, speeds, N, 0, &r, &err) == AE_OK && r, "linear report runs");
+  if (!r) {
+    unbuild(&b);
+    return;
+  }
+  const ae_params *p = ae_scenario_params(b.s);
+  CHECK(r->nondimensional && r->n_speeds == N && r->speed_unit == p->speed_unit,
+        "report: N speeds of a typical-section scenario");
+  int same = 1;
+  for (int i = 0; i < N; i++)
+    same = same && fabs(r->speed[i] - speeds[i]) <= 1e-14 * speeds[i] &&
+           r->speed_mps[i] == ae_linear_sweep_speed(r->sweep, i) &&
+           fabs(r->speed_mps[i] - speeds[i] * p->speed_unit) <= 1e-14 * r->speed_mps[i];
+  CHECK(same, "report speeds: the grid in U*, and U = U* b omega_theta in m/s");
+  const ae_linear_report_critical *div = NULL;
+  for (size_t k = 0; k < r->n_critical; k++)
+    if (r->critical[k].c.type == AE_CRIT_DIVERGENCE) div = &r->critical[k];
+  CHECK(div != NULL, "report: divergence found");
+  if (div) {
+    CHECK_CLOSE(div->speed, sqrt(8.0), 1e-8, 0, "report: divergence U*_D = sqrt(8) in scenario units");
+    CHECK_CLOSE(div->c.U, r->numbers.divergence_formula_mps, 1e-8, 0,
+                "report: divergence = sqrt(k_theta/(a c K_M0)), K_M0 about the elastic axis");
+  }
+  CHECK_CLOSE(r->numbers.K_M0, 0.15 * 2 * M_PI, 1e-12, 0, "K_M0 = (e/c) 2 pi, e/c = 0.15");
+  CHECK(r->have_pk, "report: p-k prediction made (analytic polar, two dofs)");
+  CHECK_CLOSE(r->pk_flutter_speed, 2.18392, 1e-5, 0, "report: p-k U_F/(b omega_theta) (stated 2.18392)");
+  size_t n = r->n_modes, j = (N - 1) * n;
+  double complex l = ae_linear_sweep_eigenvalue(r->sweep, N - 1, 0);
+  CHECK(r->damping_ratio[j] == -creal(l) / cabs(l) &&
+            r->frequency_hz[j] == fabs(cimag(l)) / (2 * M_PI),
+        "report: damping ratio -Re/|lambda| and frequency |Im|/2 pi of the tracked eigenvalue");
+
+  char out[] = "/tmp/aesim_test_linear_report.h5";
+  CHECK(ae_output_linear(out, b.s, r, &err) == AE_OK, "ae_output_linear writes the file");
+  hid_t f = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
+  char buf[64] = "";
+  CHECK(f >= 0 && read_string_attr(f, "kind", buf, sizeof buf) == 0 && !strcmp(buf, "linear"),
+        "linear file: kind = linear");
+  double *zeta = malloc(N * n * sizeof *zeta);
+  hid_t d = f >= 0 ? H5Dopen2(f, "/linear/damping_ratio", H5P_DEFAULT) : -1;
+  CHECK(d >= 0 && zeta && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeta) >= 0 &&
+            !memcmp(zeta, r->damping_ratio, N * n * sizeof *zeta),
+        "linear file: /linear/damping_ratio is the report's, bit for bit");
+  if (d >= 0) H5Dclose(d);
+  if (f >= 0) H5Fclose(f);
+  free(zeta);
+  remove(out);
+  ae_linear_report_free(r);
+  unbuild(&b);
+}
+
 int main(void) {
   test_eigen_vs_quadratic();
   test_critical_speeds();
   test_tracking_through_crossing();
   test_imperfect_divergence();
   test_polar_range_limit();
+  test_linear_report();
   return check_done();
 }
