@@ -51,6 +51,14 @@ typedef struct out_attr {
 
 /* Row i of a table or dataset group: the value of each declared channel, in order. */
 typedef void (*out_row_fn)(const void *src, size_t i, double *row);
+/* Fill row with the values given, one per declared channel (nch of them): a channel added
+ * to a declaration without its value, or the reverse, does not compile. */
+#define PUT_ROW(row, nch, ...)                                                        \
+  do {                                                                               \
+    const double row_values_[] = {__VA_ARGS__};                                      \
+    _Static_assert(COUNT(row_values_) == (nch), "one value per declared channel");   \
+    memcpy((row), row_values_, sizeof row_values_);                                  \
+  } while (0)
 /* String i of a string dataset. */
 typedef const char *(*out_str_fn)(const void *src, size_t i);
 
@@ -208,8 +216,7 @@ static const ae_channel PEAK_CHANNELS[] = {
 
 static void peak_row(const void *src, size_t i, double *row) {
   const ae_peak *p = (const ae_peak *)src + i;
-  const double r[] = {p->t, p->dof, p->value, p->kind};
-  memcpy(row, r, sizeof r);
+  PUT_ROW(row, COUNT(PEAK_CHANNELS), p->t, p->dof, p->value, p->kind);
 }
 
 static const ae_channel ENVELOPE_CHANNELS[] = {
@@ -227,10 +234,9 @@ static const ae_channel ENVELOPE_CHANNELS[] = {
 
 static void envelope_row(const void *src, size_t i, double *row) {
   const ae_envelope *e = (const ae_envelope *)src + i;
-  const double r[] = {e->t, e->dof, e->amplitude, e->sigma, e->sigma_se, e->frequency_hz,
-                      e->frequency_hz_se, e->log_decrement, e->log_decrement_se,
-                      (double)e->points};
-  memcpy(row, r, sizeof r);
+  PUT_ROW(row, COUNT(ENVELOPE_CHANNELS), e->t, e->dof, e->amplitude, e->sigma, e->sigma_se,
+               e->frequency_hz, e->frequency_hz_se, e->log_decrement, e->log_decrement_se,
+               (double)e->points);
 }
 
 /* group/peaks: the turning points of ev. */
@@ -367,19 +373,21 @@ static int put_linear_numbers(ae_h5 *h, const ae_linear_report *r, ae_error *err
   return put_attrs(h, "/linear", a, COUNT(a), err);
 }
 
+/* The 1-D datasets of /linear and of /linear/critical (declared in ae_output_linear, whose
+ * units depend on the scenario). */
+enum { LINEAR_SPEED_DATASETS = 4, LINEAR_CRITICAL_DATASETS = 9 };
+
 static void linear_speed_row(const void *src, size_t i, double *row) {
   const ae_linear_report *r = src;
-  const double v[] = {r->speed[i], r->speed_mps[i], r->equilibrium_found[i],
-                      r->equilibrium_theta[i]};
-  memcpy(row, v, sizeof v);
+  PUT_ROW(row, LINEAR_SPEED_DATASETS, r->speed[i], r->speed_mps[i], r->equilibrium_found[i],
+               r->equilibrium_theta[i]);
 }
 
 static void linear_critical_row(const void *src, size_t i, double *row) {
   const ae_linear_report_critical *k = (const ae_linear_report_critical *)src + i;
   const ae_critical *c = &k->c;
-  const double v[] = {k->speed, c->U, c->frequency_hz, c->phase_deg, c->amplitude_ratio,
-                      c->heave_fraction, (double)c->mode, c->fold, k->uncertainty};
-  memcpy(row, v, sizeof v);
+  PUT_ROW(row, LINEAR_CRITICAL_DATASETS, k->speed, c->U, c->frequency_hz, c->phase_deg,
+               c->amplitude_ratio, c->heave_fraction, (double)c->mode, c->fold, k->uncertainty);
 }
 
 static const char *linear_critical_type(const void *src, size_t i) {
@@ -423,6 +431,8 @@ int ae_output_linear(const char *path, const ae_scenario *s, const ae_linear_rep
       {{"fold", "-", "1: end of the equilibrium branch (imperfect divergence)"}, STORE_I64},
       {{"uncertainty", su, "half width of the final bracket in speed"}, STORE_F64},
   };
+  _Static_assert(COUNT(speeds) == LINEAR_SPEED_DATASETS, "linear_speed_row's values");
+  _Static_assert(COUNT(critical) == LINEAR_CRITICAL_DATASETS, "linear_critical_row's values");
   size_t N = r->n_speeds, n = r->n_modes, K = r->n_critical;
   ae_h5 *h = NULL;
   int rc = open_file(path, "linear", s, NULL, NULL, own, COUNT(own), &h, err);
@@ -474,13 +484,11 @@ static const ae_channel COMPARE_ROW_CHANNELS[] = {
 static void compare_row(const void *src, size_t i, double *row) {
   const ae_compare_row *w = (const ae_compare_row *)src + i;
   const ae_compare_run *u = &w->run;
-  const double v[] = {u->speed, u->U, w->linear_growth_rate, w->linear_frequency_hz,
-                      u->growth_rate, u->growth_rate_se, u->growth_rate_reduced,
-                      u->frequency_hz, u->frequency_hz_se,
-                      (u->growth_rate - w->linear_growth_rate) / fabs(w->linear_growth_rate),
-                      u->verdict, u->settled, u->t_reached, u->amplitude_x,
-                      u->amplitude_theta, u->status};
-  memcpy(row, v, sizeof v);
+  PUT_ROW(row, COUNT(COMPARE_ROW_CHANNELS), u->speed, u->U, w->linear_growth_rate,
+               w->linear_frequency_hz, u->growth_rate, u->growth_rate_se, u->growth_rate_reduced,
+               u->frequency_hz, u->frequency_hz_se,
+               (u->growth_rate - w->linear_growth_rate) / fabs(w->linear_growth_rate), u->verdict,
+               u->settled, u->t_reached, u->amplitude_x, u->amplitude_theta, u->status);
 }
 
 static const char *compare_verdict(const void *src, size_t i) {
@@ -501,8 +509,8 @@ static const ae_channel COMPARE_SEARCH_CHANNELS[] = {
 
 static void compare_search_row(const void *src, size_t i, double *row) {
   const ae_compare_run *u = (const ae_compare_run *)src + i;
-  const double v[] = {u->speed, u->U, u->growth_rate, u->growth_rate_se, u->verdict};
-  memcpy(row, v, sizeof v);
+  PUT_ROW(row, COUNT(COMPARE_SEARCH_CHANNELS), u->speed, u->U, u->growth_rate, u->growth_rate_se,
+               u->verdict);
 }
 
 static const ae_channel COMPARE_CRITICAL_CHANNELS[] = {
@@ -513,8 +521,7 @@ static const ae_channel COMPARE_CRITICAL_CHANNELS[] = {
 
 static void compare_critical_row(const void *src, size_t i, double *row) {
   const ae_compare_critical *c = (const ae_compare_critical *)src + i;
-  const double v[] = {c->speed, c->frequency_hz, c->direction};
-  memcpy(row, v, sizeof v);
+  PUT_ROW(row, COUNT(COMPARE_CRITICAL_CHANNELS), c->speed, c->frequency_hz, c->direction);
 }
 
 static const char *compare_critical_type(const void *src, size_t i) {
@@ -650,11 +657,9 @@ static const ae_channel SWEEP_ROW_CHANNELS[] = {
 
 static void sweep_row(const void *src, size_t i, double *row) {
   const ae_sweep_row *w = (const ae_sweep_row *)src + i;
-  const double v[] = {(double)i, w->value, w->direction, w->verdict, w->settled,
-                      w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta,
-                      w->frequency_hz, w->growth_rate, w->growth_rate_se, w->t_reached,
-                      (double)w->steps, w->status};
-  memcpy(row, v, sizeof v);
+  PUT_ROW(row, COUNT(SWEEP_ROW_CHANNELS), (double)i, w->value, w->direction, w->verdict, w->settled,
+               w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta, w->frequency_hz,
+               w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status);
 }
 
 static const char *sweep_verdict(const void *src, size_t i) {
