@@ -849,6 +849,8 @@ void ae_events_finish(ae_events *ev, double t, const double *y, double t_end) {
 const ae_events_summary *ae_events_result(const ae_events *ev) { return &ev->s; }
 size_t ae_events_npeaks(const ae_events *ev) { return ev->n_peaks; }
 const ae_peak *ae_events_peaks(const ae_events *ev) { return ev->peaks; }
+size_t ae_events_nenvelope(const ae_events *ev) { return ev->n_env; }
+const ae_envelope *ae_events_envelope(const ae_events *ev) { return ev->env; }
 
 int ae_events_simulate(const ae_model *m, const double *y0, const ae_sim_options *o,
                        const ae_events_config *c, const ae_sim_observer *inner,
@@ -873,90 +875,5 @@ int ae_events_simulate(const ae_model *m, const double *y0, const ae_sim_options
   ae_events_finish(ev, sp->t_reached, yf, o->t_end);
   if (yf != y_final) free(yf);
   *out = ev;
-  return rc;
-}
-
-/* ---------------------------------------------------------------- output */
-
-int ae_events_write_peaks(const ae_events *ev, ae_h5 *h, const char *group, ae_error *err) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/peaks", group);
-  static const ae_channel ch[] = {
-      {"time", "s", "time of the turning point (CVODE root of xdot = 0 or thetadot = 0)"},
-      {"dof", "-", "0 = x, 1 = theta"},
-      {"value", "m (dof 0) or rad (dof 1)", "x or theta at the turning point"},
-      {"kind", "-", "+1 maximum, -1 minimum"},
-  };
-  ae_h5_table *t = NULL;
-  int rc = ae_h5_table_create(h, path, ch, 4, &t, err);
-  for (size_t i = 0; !rc && i < ev->n_peaks; i++) {
-    const ae_peak *p = &ev->peaks[i];
-    double row[4] = {p->t, p->dof, p->value, p->kind};
-    rc = ae_h5_table_append(t, row, err);
-  }
-  return rc;
-}
-
-static int write_envelope(const ae_events *ev, ae_h5 *h, const char *group, ae_error *err) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/envelope", group);
-  static const ae_channel ch[] = {
-      {"time", "s", "time of the turning point that completed the half cycle"},
-      {"dof", "-", "0 = x, 1 = theta"},
-      {"amplitude", "m (dof 0) or rad (dof 1)", "half of that half cycle's peak-to-peak"},
-      {"growth_rate", "1/s", "envelope growth rate sigma over the sliding window"},
-      {"growth_rate_se", "1/s", "standard error of sigma"},
-      {"frequency_hz", "Hz", "frequency from the spacing of the turning points"},
-      {"frequency_hz_se", "Hz", "standard error of the frequency"},
-      {"log_decrement", "-", "-sigma*T per cycle"},
-      {"log_decrement_se", "-", "standard error of the log decrement"},
-      {"points", "-", "half cycles in the fit"},
-  };
-  ae_h5_table *t = NULL;
-  int rc = ae_h5_table_create(h, path, ch, 10, &t, err);
-  for (size_t i = 0; !rc && i < ev->n_env; i++) {
-    const ae_envelope *e = &ev->env[i];
-    double row[10] = {e->t, e->dof, e->amplitude, e->sigma, e->sigma_se, e->frequency_hz,
-                      e->frequency_hz_se, e->log_decrement, e->log_decrement_se,
-                      (double)e->points};
-    rc = ae_h5_table_append(t, row, err);
-  }
-  return rc;
-}
-
-int ae_events_write(const ae_events *ev, ae_h5 *h, const char *g, ae_error *err) {
-  const ae_events_summary *s = &ev->s;
-  int rc = ae_h5_group(h, g, err);
-  if (!rc) rc = ae_h5_attr_string(h, g, "verdict", ae_verdict_name(s->verdict), err);
-  if (!rc) rc = ae_h5_attr_int(h, g, "verdict_code", s->verdict, err);
-  if (!rc) rc = ae_h5_attr_int(h, g, "settled", s->settled, err);
-  if (!rc) rc = ae_h5_attr_double(h, g, "verdict_time", s->verdict_time, err);
-  if (!rc) rc = ae_h5_attr_string(h, g, "evidence", s->evidence, err);
-  if (!rc) rc = ae_h5_attr_string(h, g, "stop_rule", ae_stop_rule_name(s->stop), err);
-  if (!rc) rc = ae_h5_attr_int(h, g, "stopped_early", s->stopped_early, err);
-  if (!rc) rc = ae_h5_attr_string(h, g, "primary_dof", ae_model_dof(ev->m, (size_t)s->primary_dof)->name, err);
-  const struct {
-    const char *name;
-    double v;
-  } num[] = {
-      {"growth_rate", s->growth_rate},
-      {"growth_rate_se", s->growth_rate_se},
-      {"growth_rate_reduced", s->growth_rate_reduced},
-      {"growth_rate_reduced_se", s->growth_rate_reduced_se},
-      {"frequency_hz", s->frequency_hz},
-      {"frequency_hz_se", s->frequency_hz_se},
-      {"log_decrement", s->log_decrement},
-      {"log_decrement_se", s->log_decrement_se},
-      {"amplitude_x", s->amplitude_x},
-      {"amplitude_theta", s->amplitude_theta},
-      {"mean_x", s->mean_x},
-      {"mean_theta", s->mean_theta},
-      {"limit_time", s->limit_time},
-  };
-  for (size_t i = 0; !rc && i < sizeof num / sizeof num[0]; i++)
-    rc = ae_h5_attr_double(h, g, num[i].name, num[i].v, err);
-  if (!rc) rc = ae_h5_attr_string(h, g, "limit", s->limit, err);
-  if (!rc) rc = ae_events_write_peaks(ev, h, g, err);
-  if (!rc) rc = write_envelope(ev, h, g, err);
   return rc;
 }
