@@ -77,6 +77,7 @@ static void fill_run(ae_compare_run *r, const ae_events *ev, const ae_sim_stats 
   r->t_reached = st->t_reached;
   r->amplitude_x = e->amplitude_x;
   r->amplitude_theta = e->amplitude_theta;
+  r->amplitude_y = e->amplitude_y;
 }
 
 /* One speed: linear prediction (if row) and the nonlinear run. Everything is local to the

@@ -844,6 +844,9 @@ void ae_events_finish(ae_events *ev, double t, const double *y, double t_end) {
   s->mean_x = ev->heave >= 0 ? s->mean[ev->heave] : 0;
   s->amplitude_theta = ev->pitch >= 0 ? s->amplitude[ev->pitch] : 0;
   s->mean_theta = ev->pitch >= 0 ? s->mean[ev->pitch] : 0;
+  int sway = ae_model_dof_index(ev->m, AE_DOF_SWAY);
+  s->amplitude_y = sway >= 0 ? s->amplitude[sway] : 0;
+  s->mean_y = sway >= 0 ? s->mean[sway] : 0;
 }
 
 const ae_events_summary *ae_events_result(const ae_events *ev) { return &ev->s; }

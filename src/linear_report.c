@@ -74,6 +74,8 @@ static void fill_modes(const ae_params *p, ae_linear_report *r) {
     r->speed[i] = r->speed_mps[i] / p->speed_unit;
     r->equilibrium_theta[i] = ae_linear_sweep_equilibrium_theta(sw, i);
     r->equilibrium_found[i] = ae_linear_sweep_equilibrium_found(sw, i);
+    for (int d = 0; d < AE_MAX_DOFS; d++)
+      if (r->dof_name[d]) r->equilibrium[d][i] = ae_linear_sweep_equilibrium(sw, i, (ae_dof_kind)d);
     for (size_t k = 0; k < n; k++) {
       double complex l = ae_linear_sweep_eigenvalue(sw, i, k), x, t;
       ae_linear_sweep_shape(sw, i, k, &x, &t);
@@ -84,6 +86,9 @@ static void fill_modes(const ae_params *p, ae_linear_report *r) {
       r->damping_ratio[j] = cabs(l) > 0 ? -creal(l) / cabs(l) : NAN;
       r->amplitude_ratio[j] = cabs(t) > 0 ? cabs(x) / (cabs(t) * 0.5 * p->chord) : NAN;
       r->phase_deg[j] = cabs(t) > 0 && cabs(x) > 0 ? carg(x / t) * 180 / M_PI : NAN;
+      for (int d = 0; d < AE_MAX_DOFS; d++)
+        if (r->dof_name[d])
+          r->energy_fraction[d][j] = ae_linear_sweep_energy_fraction(sw, i, k, (ae_dof_kind)d);
     }
   }
   for (size_t k = 0; k < n; k++) r->mode_label[k] = ae_linear_sweep_mode_label(sw, k);
@@ -104,7 +109,7 @@ static void fill_critical(const ae_params *p, ae_linear_report *r) {
 /* One allocation for the report's arrays: they live and die together. */
 static int alloc_arrays(ae_linear_report *r, ae_error *err) {
   size_t N = r->n_speeds, n = r->n_modes, K = r->n_critical;
-  r->buffer = calloc(6 * N * n + 3 * N + 1, sizeof(double));
+  r->buffer = calloc((6 + AE_MAX_DOFS) * N * n + (3 + AE_MAX_DOFS) * N + 1, sizeof(double));
   r->equilibrium_found = calloc(N + 1, sizeof *r->equilibrium_found);
   r->mode_label = calloc(n + 1, sizeof *r->mode_label);
   r->critical = calloc(K + 1, sizeof *r->critical);
@@ -119,7 +124,11 @@ static int alloc_arrays(ae_linear_report *r, ae_error *err) {
   r->frequency_hz = b, b += N * n;
   r->damping_ratio = b, b += N * n;
   r->amplitude_ratio = b, b += N * n;
-  r->phase_deg = b;
+  r->phase_deg = b, b += N * n;
+  for (int d = 0; d < AE_MAX_DOFS; d++) {
+    r->equilibrium[d] = b, b += N;
+    r->energy_fraction[d] = b, b += N * n;
+  }
   return AE_OK;
 }
 
@@ -147,6 +156,8 @@ int ae_linear_report_run(const ae_scenario *s, const double *speeds, size_t n_sp
     r->n_speeds = ae_linear_sweep_nspeeds(r->sweep);
     r->n_modes = ae_linear_sweep_nmodes(r->sweep);
     r->n_critical = ae_linear_sweep_ncritical(r->sweep);
+    for (size_t d = 0; d < ae_model_ndofs(m); d++)
+      r->dof_name[ae_model_dof(m, d)->kind] = ae_model_dof(m, d)->name;
     rc = alloc_arrays(r, err);
   }
   if (!rc) {

@@ -32,6 +32,7 @@ struct ae_linear_sweep {
   double *U;                   /* n_speeds */
   int *found;                  /* n_speeds */
   double *theta_eq;            /* n_speeds */
+  double *q_eq;                /* n_speeds × AE_MAX_DOFS: equilibrium by dof kind (0: absent) */
   double complex *lam;         /* n_speeds × n, tracked */
   double complex *shape;       /* n_speeds × n × AE_MAX_DOFS: dof components by kind, tracked */
   char (*label)[32];           /* n */
@@ -443,12 +444,13 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
     s->U = calloc(n_speeds, sizeof *s->U);
     s->found = calloc(n_speeds, sizeof *s->found);
     s->theta_eq = calloc(n_speeds, sizeof *s->theta_eq);
+    s->q_eq = calloc(n_speeds * AE_MAX_DOFS, sizeof *s->q_eq);
     s->lam = calloc(n_speeds * n, sizeof *s->lam);
     s->shape = calloc(n_speeds * n * AE_MAX_DOFS, sizeof *s->shape);
     s->label = calloc(n, sizeof *s->label);
   }
   int rc = AE_OK;
-  if (!s || !pt || !vprev || !pred || !y_guess || !perm || !s->U || !s->found || !s->theta_eq ||
+  if (!s || !pt || !vprev || !pred || !y_guess || !perm || !s->U || !s->found || !s->theta_eq || !s->q_eq ||
       !s->lam || !s->shape || !s->label) {
     rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
     goto done;
@@ -513,6 +515,10 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
     }
     s->found[i] = 1;
     s->theta_eq[i] = pt->y_eq[s->pitch_q];
+    for (size_t d = 0; d < nd; d++) {
+      const ae_dof *dof = ae_model_dof(m, d);
+      s->q_eq[i * AE_MAX_DOFS + dof->kind] = pt->y_eq[dof->q];
+    }
     memcpy(y_guess, pt->y_eq, N * sizeof *y_guess);
     if (prev < 0) {
       for (size_t k = 0; k < n; k++) perm[k] = k;
@@ -565,7 +571,7 @@ done:
 
 void ae_linear_sweep_free(ae_linear_sweep *s) {
   if (!s) return;
-  free(s->U); free(s->found); free(s->theta_eq); free(s->lam); free(s->shape); free(s->label);
+  free(s->U); free(s->found); free(s->theta_eq); free(s->q_eq); free(s->lam); free(s->shape); free(s->label);
   free(s);
 }
 
@@ -587,6 +593,17 @@ double complex ae_linear_sweep_dof_shape(const ae_linear_sweep *s, size_t i, siz
 }
 const char *ae_linear_sweep_mode_label(const ae_linear_sweep *s, size_t k) { return s->label[k]; }
 double ae_linear_sweep_equilibrium_theta(const ae_linear_sweep *s, size_t i) { return s->theta_eq[i]; }
+double ae_linear_sweep_equilibrium(const ae_linear_sweep *s, size_t i, ae_dof_kind kind) {
+  if ((unsigned)kind >= AE_MAX_DOFS) return NAN;
+  return s->found[i] ? s->q_eq[i * AE_MAX_DOFS + kind] : NAN;
+}
+double ae_linear_sweep_energy_fraction(const ae_linear_sweep *s, size_t i, size_t k,
+                                       ae_dof_kind kind) {
+  if ((unsigned)kind >= AE_MAX_DOFS) return NAN;
+  double f[AE_MAX_DOFS];
+  dof_fractions(s, s->shape + (i * s->n + k) * AE_MAX_DOFS, f);
+  return s->found[i] ? f[kind] : NAN;
+}
 size_t ae_linear_sweep_ncritical(const ae_linear_sweep *s) { return s->n_crit; }
 const ae_critical *ae_linear_sweep_critical(const ae_linear_sweep *s, size_t i) {
   return i < s->n_crit ? &s->crit[i] : NULL;

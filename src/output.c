@@ -130,6 +130,14 @@ static int put_datasets(ae_h5 *h, const char *group, const out_dataset *d, size_
 }
 
 /* An n × m float64 dataset group/<channel> (row-major v). */
+/* A 1-D float64 dataset group/ch->name of n values. */
+static int put_vector(ae_h5 *h, const char *group, const ae_channel *ch, size_t n,
+                      const double *v, ae_error *err) {
+  char path[512];
+  join(path, sizeof path, group, ch->name);
+  return ae_h5_write_doubles(h, path, 1, &n, v, ch->units, ch->description, err);
+}
+
 static int put_matrix(ae_h5 *h, const char *group, const ae_channel *ch, size_t n, size_t m,
                       const double *v, ae_error *err) {
   char path[512];
@@ -272,6 +280,8 @@ static int put_events(ae_h5 *h, const char *g, const ae_events *ev, ae_error *er
       F64("amplitude_theta", s->amplitude_theta),
       F64("mean_x", s->mean_x),
       F64("mean_theta", s->mean_theta),
+      F64("amplitude_y", s->amplitude_y),
+      F64("mean_y", s->mean_y),
       F64("limit_time", s->limit_time),
       STR("limit", s->limit),
   };
@@ -375,12 +385,11 @@ static int put_linear_numbers(ae_h5 *h, const ae_linear_report *r, ae_error *err
 
 /* The 1-D datasets of /linear and of /linear/critical (declared in ae_output_linear, whose
  * units depend on the scenario). */
-enum { LINEAR_SPEED_DATASETS = 4, LINEAR_CRITICAL_DATASETS = 9 };
+enum { LINEAR_SPEED_DATASETS = 3, LINEAR_CRITICAL_DATASETS = 9 };
 
 static void linear_speed_row(const void *src, size_t i, double *row) {
   const ae_linear_report *r = src;
-  PUT_ROW(row, LINEAR_SPEED_DATASETS, r->speed[i], r->speed_mps[i], r->equilibrium_found[i],
-               r->equilibrium_theta[i]);
+  PUT_ROW(row, LINEAR_SPEED_DATASETS, r->speed[i], r->speed_mps[i], r->equilibrium_found[i]);
 }
 
 static void linear_critical_row(const void *src, size_t i, double *row) {
@@ -388,6 +397,36 @@ static void linear_critical_row(const void *src, size_t i, double *row) {
   const ae_critical *c = &k->c;
   PUT_ROW(row, LINEAR_CRITICAL_DATASETS, k->speed, c->U, c->frequency_hz, c->phase_deg,
                c->amplitude_ratio, c->heave_fraction, (double)c->mode, c->fold, k->uncertainty);
+}
+
+/* Per dof of the model (dof table): /linear/equilibrium_NAME (N) and
+ * /linear/energy_fraction_NAME (N × n), and /linear/critical/energy_fraction_NAME (K). */
+static int put_linear_dofs(ae_h5 *h, const ae_linear_report *r, ae_error *err) {
+  static const char *const units[AE_MAX_DOFS] = {"m", "rad", "m"};
+  static const char *const what[AE_MAX_DOFS] = {"heave", "pitch", "sway"};
+  size_t N = r->n_speeds, n = r->n_modes, K = r->n_critical;
+  double *crit = malloc((K + 1) * sizeof *crit);
+  int rc = crit ? AE_OK : nomem(err, "/linear");
+  for (int d = 0; !rc && d < AE_MAX_DOFS; d++) {
+    if (!r->dof_name[d]) continue;
+    char name[64], desc[160];
+    snprintf(name, sizeof name, "equilibrium_%s", r->dof_name[d]);
+    snprintf(desc, sizeof desc, "%s at the equilibrium", what[d]);
+    ae_channel eq = {name, units[d], desc};
+    rc = put_vector(h, "/linear", &eq, N, r->equilibrium[d], err);
+    char fname[64], fdesc[200];
+    snprintf(fname, sizeof fname, "energy_fraction_%s", r->dof_name[d]);
+    snprintf(fdesc, sizeof fdesc, "share M_ii|q_i|^2/sum_j M_jj|q_j|^2 of each mode's energy on the "
+             "%s (0 when locked)", what[d]);
+    ae_channel fr = {fname, "-", fdesc};
+    if (!rc) rc = put_matrix(h, "/linear", &fr, N, n, r->energy_fraction[d], err);
+    if (!rc && K > 0) {
+      for (size_t k = 0; k < K; k++) crit[k] = r->critical[k].c.dof_fraction[d];
+      rc = put_vector(h, "/linear/critical", &fr, K, crit, err);
+    }
+  }
+  free(crit);
+  return rc;
 }
 
 static const char *linear_critical_type(const void *src, size_t i) {
@@ -407,7 +446,6 @@ int ae_output_linear(const char *path, const ae_scenario *s, const ae_linear_rep
       {{"speed", su, "wind speed in the scenario's units"}, STORE_F64},
       {{"speed_mps", "m/s", "wind speed"}, STORE_F64},
       {{"equilibrium_found", "-", "1 where a static equilibrium was found"}, STORE_I64},
-      {{"equilibrium_theta", "rad", "pitch at the equilibrium"}, STORE_F64},
   };
   const struct {
     ae_channel ch;
@@ -446,6 +484,7 @@ int ae_output_linear(const char *path, const ae_scenario *s, const ae_linear_rep
                      "label of each tracked mode at the first speed", err);
   /* With no critical speed the group stays empty (docs/output.md). */
   if (!rc) rc = ae_h5_group(h, "/linear/critical", err);
+  if (!rc) rc = put_linear_dofs(h, r, err);
   if (!rc && K > 0)
     rc = put_strings(h, "/linear/critical/type", K, linear_critical_type, r->critical,
                      "flutter, divergence, galloping, torsional_galloping, polar_range_limit", err);
@@ -478,6 +517,7 @@ static const ae_channel COMPARE_ROW_CHANNELS[] = {
     {"t_reached", "s", "time the nonlinear run stopped at"},
     {"amplitude_x", "m", "last-cycle half peak-to-peak of x"},
     {"amplitude_theta", "rad", "last-cycle half peak-to-peak of theta"},
+    {"amplitude_y", "m", "last-cycle half peak-to-peak of the sway y (0 when sway does not move)"},
     {"status", "-", "0, or the run's failure code (ae_status)"},
 };
 
@@ -488,7 +528,7 @@ static void compare_row(const void *src, size_t i, double *row) {
                w->linear_frequency_hz, u->growth_rate, u->growth_rate_se, u->growth_rate_reduced,
                u->frequency_hz, u->frequency_hz_se,
                (u->growth_rate - w->linear_growth_rate) / fabs(w->linear_growth_rate), u->verdict,
-               u->settled, u->t_reached, u->amplitude_x, u->amplitude_theta, u->status);
+               u->settled, u->t_reached, u->amplitude_x, u->amplitude_theta, u->amplitude_y, u->status);
 }
 
 static const char *compare_verdict(const void *src, size_t i) {
@@ -647,6 +687,8 @@ static const ae_channel SWEEP_ROW_CHANNELS[] = {
     {"amplitude_theta", "rad", "half peak-to-peak of theta over the last cycle"},
     {"mean_x", "m", "mid-point of x over the last cycle"},
     {"mean_theta", "rad", "mid-point of theta over the last cycle"},
+    {"amplitude_y", "m", "half peak-to-peak of the sway y over the last cycle (0 when sway does not move)"},
+    {"mean_y", "m", "mid-point of y over the last cycle (0 when sway does not move)"},
     {"frequency_hz", "Hz", "measured frequency"},
     {"growth_rate", "1/s", "measured envelope growth rate"},
     {"growth_rate_se", "1/s", "its standard error"},
@@ -658,7 +700,8 @@ static const ae_channel SWEEP_ROW_CHANNELS[] = {
 static void sweep_row(const void *src, size_t i, double *row) {
   const ae_sweep_row *w = (const ae_sweep_row *)src + i;
   PUT_ROW(row, COUNT(SWEEP_ROW_CHANNELS), (double)i, w->value, w->direction, w->verdict, w->settled,
-               w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta, w->frequency_hz,
+               w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta, w->amplitude_y,
+               w->mean_y, w->frequency_hz,
                w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status);
 }
 

@@ -73,6 +73,8 @@ static void fill_row(ae_sweep_row *r, const ae_events *ev, const ae_sim_stats *s
   r->amplitude_theta = e->amplitude_theta;
   r->mean_x = e->mean_x;
   r->mean_theta = e->mean_theta;
+  r->amplitude_y = e->amplitude_y;
+  r->mean_y = e->mean_y;
   r->frequency_hz = e->frequency_hz;
   r->growth_rate = e->growth_rate;
   r->growth_rate_se = e->growth_rate_se;
@@ -83,7 +85,8 @@ static void fill_row(ae_sweep_row *r, const ae_events *ev, const ae_sim_stats *s
 /* Model, start state, event layer, integration: all local to this call. */
 static void run_job(const sweep_ctx *c, sweep_job *j) {
   ae_sweep_row *r = j->row;
-  r->amplitude_x = r->amplitude_theta = r->mean_x = r->mean_theta = r->frequency_hz =
+  r->amplitude_x = r->amplitude_theta = r->amplitude_y = r->mean_x = r->mean_theta =
+      r->mean_y = r->frequency_hz =
       r->growth_rate = r->growth_rate_se = NAN;
   ae_error err;
   ae_model *m = NULL;
@@ -196,7 +199,7 @@ static int resolve_values(const char *path, const ae_sweep_options *o, const ae_
 
 /* ---------------------------------------------------------------- hysteresis */
 
-/* Size of a row's settled motion: max(|x|/b, |θ|), 0 for a run that decayed to rest; NaN
+/* Size of a row's settled motion: max(|x|/b, |θ|, |y|/b), 0 for a run that decayed to rest; NaN
  * when the row has no settled motion to compare. */
 static double motion_size(const ae_sweep_row *r, double b) {
   if (r->status) return NAN;
@@ -204,7 +207,8 @@ static double motion_size(const ae_sweep_row *r, double b) {
   if (r->verdict != AE_VERDICT_LIMIT_CYCLE) return NAN;
   double ax = isfinite(r->amplitude_x) ? r->amplitude_x / b : 0;
   double at = isfinite(r->amplitude_theta) ? r->amplitude_theta : 0;
-  return fmax(ax, at);
+  double ay = isfinite(r->amplitude_y) ? r->amplitude_y / b : 0;
+  return fmax(fmax(ax, at), ay);
 }
 
 static void find_hysteresis(ae_sweep_result *r, const sweep_value *v) {

@@ -55,7 +55,7 @@ typedef struct ae_compare_run {
   int settled;
   double growth_rate, growth_rate_se, growth_rate_reduced; /* 1/s, 1/s, per s = Ut/b */
   double frequency_hz, frequency_hz_se;
-  double t_reached, amplitude_x, amplitude_theta;
+  double t_reached, amplitude_x, amplitude_theta, amplitude_y;
 } ae_compare_run;
 
 typedef struct ae_compare_row {

@@ -120,7 +120,9 @@ typedef struct ae_events_summary {
   size_t ndofs;             /* dofs in the model's table */
   const char *dof_name[AE_MAX_DOFS]; /* their names (ae_dof.name: "x", "theta", "y") */
   double amplitude[AE_MAX_DOFS], mean[AE_MAX_DOFS]; /* by dof-table index */
-  double amplitude_x, amplitude_theta, mean_x, mean_theta; /* the same for heave and pitch */
+  /* The same by dof kind: heave, pitch, sway (0 and the initial value for a locked or
+   * absent dof). */
+  double amplitude_x, amplitude_theta, amplitude_y, mean_x, mean_theta, mean_y;
   ae_envelope env[AE_MAX_DOFS]; /* latest estimates of each dof, by dof-table index */
   char limit[16];           /* "theta_max", "x_max", "alpha_range" or "" */
   double limit_time;        /* NaN if none */

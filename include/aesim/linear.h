@@ -108,6 +108,12 @@ AE_API double complex ae_linear_sweep_dof_shape(const ae_linear_sweep *s, size_t
                                                 ae_dof_kind kind);
 AE_API const char *ae_linear_sweep_mode_label(const ae_linear_sweep *s, size_t k);
 AE_API double ae_linear_sweep_equilibrium_theta(const ae_linear_sweep *s, size_t i);
+/* The equilibrium displacement of a dof kind at speed i (0 for a dof the model does not
+ * carry, NaN where no equilibrium was found). */
+AE_API double ae_linear_sweep_equilibrium(const ae_linear_sweep *s, size_t i, ae_dof_kind kind);
+/* Share of tracked mode k's energy on a dof kind at speed i, M_ii|q_i|²/Σ M_jj|q_j|². */
+AE_API double ae_linear_sweep_energy_fraction(const ae_linear_sweep *s, size_t i, size_t k,
+                                              ae_dof_kind kind);
 AE_API size_t ae_linear_sweep_ncritical(const ae_linear_sweep *s);
 AE_API const ae_critical *ae_linear_sweep_critical(const ae_linear_sweep *s, size_t i);
 
@@ -148,6 +154,11 @@ typedef struct ae_linear_report {
   double *speed, *speed_mps;     /* N: scenario units, m/s */
   int *equilibrium_found;        /* N: 1 where a static equilibrium was found */
   double *equilibrium_theta;     /* N: pitch at the equilibrium, rad */
+  /* By dof kind (heave, pitch, sway) for the dofs the model carries (dof_name[kind] non-NULL:
+   * "x", "theta", "y"): */
+  const char *dof_name[AE_MAX_DOFS];
+  double *equilibrium[AE_MAX_DOFS];     /* N: the dof at the equilibrium, m or rad */
+  double *energy_fraction[AE_MAX_DOFS]; /* N × n: each mode's share of energy on the dof */
   /* N × n, row-major ([i * n_modes + k]: tracked mode k at speed i); NaN where no
    * equilibrium was found. */
   double *eigenvalue_re, *eigenvalue_im; /* rad/s */

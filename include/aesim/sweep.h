@@ -41,7 +41,8 @@ typedef struct ae_sweep_row {
   char error[320];
   ae_verdict verdict;
   int settled;
-  double amplitude_x, amplitude_theta, mean_x, mean_theta;
+  double amplitude_x, amplitude_theta, amplitude_y; /* last cycle, by dof (0: locked) */
+  double mean_x, mean_theta, mean_y;
   double frequency_hz, growth_rate, growth_rate_se, t_reached;
   long steps;
 } ae_sweep_row;

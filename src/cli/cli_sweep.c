@@ -132,6 +132,7 @@ static void print_json(const char *path, const ae_sweep_result *r, int status, c
       json_begin_object(&w, "amplitude");
       json_number(&w, "x", x->amplitude_x);
       json_number(&w, "theta", x->amplitude_theta);
+      json_number(&w, "y", x->amplitude_y);
       json_end_object(&w);
       json_number(&w, "frequency_hz", x->frequency_hz);
       json_number(&w, "growth_rate", x->growth_rate);
