@@ -9,7 +9,7 @@
 
 #include "aesim/linear.h"
 #include "aesim/model.h"
-#include "aesim/parallel.h"
+#include "parallel.h"
 #include "clock.h"
 #include "roots.h"
 
@@ -335,7 +335,7 @@ int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
     if (!rc) snprintf(res->aero_model, sizeof res->aero_model, "%s", ae_model_aero_name(m));
     ae_model_free(m);
   }
-  if (!rc) rc = ae_parallel_run(o->n_speeds, o->jobs, grid_job, grid_done, &c, err);
+  if (!rc) rc = ae_parallel_run(o->n_speeds, o->jobs > 0 ? o->jobs : ae_parallel_cpus(), grid_job, grid_done, &c, err);
   if (!rc) rc = nonlinear_flutter(&c, res, err);
   if (!rc) {
     res->relative_difference =

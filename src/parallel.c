@@ -1,7 +1,7 @@
 /* aesim — a small pool of POSIX threads over a queue of job indices (parallel.h). */
 #define _POSIX_C_SOURCE 200809L
 
-#include "aesim/parallel.h"
+#include "parallel.h"
 
 #include <pthread.h>
 #include <stdlib.h>

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "aesim/model.h"
-#include "aesim/parallel.h"
+#include "parallel.h"
 #include "aesim/scenario.h"
 #include "clock.h"
 #include "output_stream.h"
@@ -304,7 +304,7 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
   if (!rc && output_path) rc = ae_output_sweep_open(output_path, base, r, &c.out, err);
   if (!rc) {
     if (r->continuation) run_chain(&c);
-    else rc = ae_parallel_run(c.n_jobs, o->jobs, sweep_job_fn, sweep_done, &c, err);
+    else rc = ae_parallel_run(c.n_jobs, o->jobs > 0 ? o->jobs : ae_parallel_cpus(), sweep_job_fn, sweep_done, &c, err);
   }
   if (!rc && c.io_failed) {
     rc = c.io_err.code ? c.io_err.code : AE_ERR_IO;

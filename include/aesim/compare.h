@@ -13,7 +13,7 @@
  * 1971), falling back to bisection where σ is not a number — to a relative bracket width
  * search_tol; every search point is a full nonlinear run.
  *
- * The grid runs are independent and run on `jobs` threads (parallel.h); the search is
+ * The grid runs are independent and run on `jobs` threads; the search is
  * sequential. Results do not depend on `jobs`. */
 #ifndef AESIM_COMPARE_H
 #define AESIM_COMPARE_H
@@ -38,7 +38,7 @@ typedef enum ae_perturbation {
 typedef struct ae_compare_options {
   const double *speeds;  /* grid, in the scenario's speed units, increasing */
   size_t n_speeds;
-  int jobs;              /* threads for the grid (<= 1: serial) */
+  int jobs;              /* threads for the grid (1: serial; 0: the processor count) */
   ae_perturbation perturbation;
   double amplitude;      /* mode perturbation: max(|θ| rad, |x|/b); 0: AE_COMPARE_AMPLITUDE */
   double search_tol;     /* relative bracket width; default 1e-5 when 0 */

@@ -6,7 +6,7 @@
  * values are checked before the first run. Runs use the event layer with stop rule
  * `steady` unless [events] stop says otherwise.
  *
- * Independent runs (no continuation) go to `jobs` threads (parallel.h). With continuation
+ * Independent runs (no continuation) go to `jobs` threads (0: the processor count). With continuation
  * each run starts from the previous run's final state (structural and aerodynamic states;
  * the diagnostic work integrals restart at 0), which makes the runs a chain: they run one
  * after the other whatever `jobs`. both_directions runs the values up, then back down

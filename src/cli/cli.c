@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aesim/parallel.h"
 #include "aesim/scenario.h"
 
 int cli_exit_code(int status) {
@@ -111,7 +110,7 @@ int cli_parse_args(int argc, char **argv, const cli_spec *spec, cli_common *c) {
   memset(c, 0, sizeof *c);
   c->sets = calloc((size_t)argc + 1, sizeof *c->sets);
   if (!c->sets) return EXIT_INTERNAL;
-  c->jobs = spec->takes_jobs ? ae_parallel_cpus() : 1;
+  c->jobs = spec->takes_jobs ? 0 : 1; /* 0: the library uses the processor count */
   for (int i = 0; i < argc; i++) {
     const char *s = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
     if (!strcmp(s, "-h") || !strcmp(s, "--help")) {

@@ -8,7 +8,6 @@
 
 #include "aesim/compare.h"
 #include "aesim/output.h"
-#include "aesim/parallel.h"
 #include "aesim/scenario.h"
 #include "cli.h"
 #include "json.h"

@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aesim/parallel.h"
 #include "aesim/scenario.h"
 #include "aesim/sweep.h"
 #include "cli.h"

@@ -1,4 +1,4 @@
-/* aesim — independent jobs on J threads, results identical whatever J.
+/* aesim (internal) — independent jobs on J threads, results identical whatever J.
  *
  * Each job i writes its result only to its own slot (chosen by the caller through ctx and
  * i) and shares nothing mutable with the others: one model and one CVODE instance per job,
@@ -9,7 +9,6 @@
 #define AESIM_PARALLEL_H
 
 #include <stddef.h>
-#include "aesim/api.h"
 #include "aesim/error.h"
 
 /* A job; its status is the caller's business (store it in the slot). */
@@ -20,10 +19,10 @@ typedef void (*ae_job_done_fn)(void *ctx, size_t i, size_t n_done);
 /* Run jobs 0..n−1 on min(threads, n) threads (threads <= 1: all on the calling thread, in
  * order). Returns 0, or AE_ERR_NOMEM / AE_ERR_RESOURCE if no thread could be created (no
  * job has run then; with fewer threads than asked every job still runs). done may be NULL. */
-AE_API int ae_parallel_run(size_t n, int threads, ae_job_fn job, ae_job_done_fn done, void *ctx,
-                           ae_error *err);
+int ae_parallel_run(size_t n, int threads, ae_job_fn job, ae_job_done_fn done, void *ctx,
+                    ae_error *err);
 
 /* Online processor count (at least 1): the default for --jobs. */
-AE_API int ae_parallel_cpus(void);
+int ae_parallel_cpus(void);
 
 #endif
