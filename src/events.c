@@ -55,8 +55,7 @@ int ae_events_config_from_params(const ae_params *p, const ae_polar *polar,
   if (polar && p->ev_alpha_limit != AE_ALPHA_LIMIT_NONE) {
     /* auto: only where leaving the range is an error anyway (a partial table that
      * refuses); then the run ends as limit_exceeded instead of as a solver failure. */
-    int refusing = p->polar_model == AE_POLAR_TABLE && p->extend == AE_EXTEND_REFUSE &&
-                   !ae_polar_is_periodic(polar);
+    int refusing = ae_polar_refuses_outside_range(polar);
     double lo, hi;
     ae_polar_range(polar, &lo, &hi);
     if ((p->ev_alpha_limit == AE_ALPHA_LIMIT_POLAR || refusing) && isfinite(lo) && isfinite(hi)) {

@@ -726,6 +726,9 @@ void ae_polar_range(const ae_polar *p, double *lo, double *hi) {
 }
 
 int ae_polar_is_periodic(const ae_polar *p) { return p && p->periodic; }
+int ae_polar_refuses_outside_range(const ae_polar *p) {
+  return p && p->kind == KIND_TABLE && !p->periodic && p->extend == AE_EXTEND_REFUSE;
+}
 int ae_polar_has_cm(const ae_polar *p) { return p && p->has_cm; }
 size_t ae_polar_rows(const ae_polar *p) { return p ? p->n : 0; }
 const char *ae_polar_name(const ae_polar *p) { return p ? p->name : ""; }

@@ -165,8 +165,8 @@ static const key_def KEYS[] = {
            "(seed 000: V_X = U, arm velocity b1*thetadot)"),
     /* [aero] */
     {"aero", "model", KK_PATH, P(aero_model), "quasi_steady", "-",
-     "aerodynamic model: quasi_steady (nonlinear quasi-steady) or unsteady (Wagner/Kussner "
-     "indicial states with apparent mass; docs/models.md). Each model's own keys follow",
+     "aerodynamic model, by name (docs/models.md): each registered model's own keys follow "
+     "here, marked with its name",
      0, NULL, sizeof(((ae_params *)0)->aero_model)},
     /* [polar] */
     CHOICE("polar", "model", polar_model, "table", model_choices,
@@ -360,6 +360,19 @@ static const ae_key_spec *find_aero_key(const char *key, const ae_aero_model **m
 }
 
 size_t ae_scenario_key_count(void) { return N_KEYS + aero_key_total(); }
+
+size_t ae_scenario_aero_model_count(void) {
+  size_t n = 0;
+  while (ae_aero_models[n]) n++;
+  return n;
+}
+
+int ae_scenario_aero_model(size_t i, const char **name, const char **summary) {
+  if (i >= ae_scenario_aero_model_count()) return AE_ERR_RANGE;
+  *name = ae_aero_models[i]->name;
+  *summary = ae_aero_models[i]->summary ? ae_aero_models[i]->summary : "";
+  return AE_OK;
+}
 
 int ae_scenario_key(size_t i, ae_key_doc *doc) {
   if (i >= ae_scenario_key_count() || !doc) return AE_ERR_RANGE;

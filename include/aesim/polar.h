@@ -84,6 +84,10 @@ AE_API int ae_polar_eval(const ae_polar *p, double alpha_rad, ae_coeffs *c, ae_e
 AE_API void ae_polar_range(const ae_polar *p, double *lo, double *hi);
 
 AE_API int ae_polar_is_periodic(const ae_polar *p);
+/* 1 for a partial table that refuses angles outside its data (extend = refuse): beyond
+ * ae_polar_range the model is not defined. 0 for periodic or extended tables and for the
+ * analytic polars (Parkinson–Smith's ±89.9° is the formula's validity, not data). */
+AE_API int ae_polar_refuses_outside_range(const ae_polar *p);
 AE_API int ae_polar_has_cm(const ae_polar *p); /* table: has a cm column; linear: 1;
                                                   Parkinson–Smith: 0 (C_M ≡ 0) */
 AE_API size_t ae_polar_rows(const ae_polar *p); /* 0 for analytic polars */

@@ -198,6 +198,10 @@ typedef struct ae_key_doc {
   const char *model; /* the aerodynamic model whose own key this is (section aero), or NULL */
 } ae_key_doc;
 AE_API size_t ae_scenario_key_count(void);
+/* The aerodynamic models [aero] model can name: name and one-line summary of model i <
+ * ae_scenario_aero_model_count() (AE_ERR_RANGE otherwise). */
+AE_API size_t ae_scenario_aero_model_count(void);
+AE_API int ae_scenario_aero_model(size_t i, const char **name, const char **summary);
 /* Fill *doc for key i < ae_scenario_key_count(); returns AE_ERR_RANGE otherwise. */
 AE_API int ae_scenario_key(size_t i, ae_key_doc *doc);
 

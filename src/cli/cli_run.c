@@ -145,6 +145,14 @@ int cli_keys(int argc, char **argv) {
     else
       printf("  %-20s %-14s default %-10s %s\n", d.key, d.units,
              d.default_value ? d.default_value : "-", meaning);
+    /* After aero.model: the models it can name. */
+    if (!strcmp(d.section, "aero") && !strcmp(d.key, "model"))
+      for (size_t k = 0; k < ae_scenario_aero_model_count(); k++) {
+        const char *name, *summary;
+        ae_scenario_aero_model(k, &name, &summary);
+        if (markdown) printf("| | | | model = `%s`: %s |\n", name, summary);
+        else printf("  %-20s %-14s %-18s model = %s: %s\n", "", "", "", name, summary);
+      }
   }
   return EXIT_OK;
 }
