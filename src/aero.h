@@ -104,6 +104,11 @@ void ae_inflow_at_A(const ae_params *p, const ae_aero_in *in, ae_inflow *f);
  * times area qS: F_x = qS (C_L cos ψ − C_D sin ψ), F_y = qS (C_D cos ψ + C_L sin ψ). */
 void ae_lift_drag_loads(double qS, double cl, double cd, double psi, double *Fx, double *Fy);
 
+/* The common outputs every model reports in ae_aero_out: the angles, the relative speed
+ * and the coefficients looked up (cm_ea about the elastic axis). */
+void ae_aero_report(ae_aero_out *out, double alpha, double alpha_eff, double psi, double Vr,
+                    const ae_coeffs *c, double cm_ea);
+
 /* C_M about the elastic axis from the polar's C_M about its reference point, moved by the
  * normal force's arm: C_M,ea = C_M,ref + (e/c)(C_L cos α + C_D sin α), e the distance of
  * the reference point upstream of the elastic axis. */

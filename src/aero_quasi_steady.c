@@ -54,13 +54,7 @@ static int qs_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   memset(out, 0, sizeof *out);
   ae_lift_drag_loads(qS, c.cl, c.cd, f.psi, &out->F[AE_DOF_HEAVE], &out->F[AE_DOF_SWAY]);
   out->F[AE_DOF_PITCH] = qS * p->chord * cm_ea;
-  out->alpha = alpha;
-  out->alpha_eff = alpha;
-  out->psi = f.psi;
-  out->Vr = sqrt(f.Vr2);
-  out->cl = c.cl;
-  out->cd = c.cd;
-  out->cm = cm_ea;
+  ae_aero_report(out, alpha, alpha, f.psi, sqrt(f.Vr2), &c, cm_ea);
   return AE_OK;
 }
 

@@ -221,13 +221,7 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   out->F[AE_DOF_HEAVE] += pr * k.V * in->thetadot;
   out->F[AE_DOF_PITCH] = qS * p->chord * cm_ea - pr * k.V * b * (0.5 - u->a) * in->thetadot;
   us_apparent_mass(u, out->Ma);
-  out->alpha = alpha;
-  out->alpha_eff = alpha_e;
-  out->psi = k.psi;
-  out->Vr = sqrt(k.V * k.V + k.vz * k.vz);
-  out->cl = c.cl;
-  out->cd = c.cd;
-  out->cm = cm_ea;
+  ae_aero_report(out, alpha, alpha_e, k.psi, sqrt(k.V * k.V + k.vz * k.vz), &c, cm_ea);
   return AE_OK;
 }
 

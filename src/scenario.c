@@ -19,6 +19,8 @@
 #include <sys/stat.h>
 
 #define DEG (M_PI / 180.0)
+#define AE_STR2(x) #x
+#define AE_STR(x) AE_STR2(x)
 #define MAX_LINE 4096
 #define MAX_FILE (1u << 20)
 
@@ -618,36 +620,57 @@ static int parse_double(const char *v, double *out) {
   return 0;
 }
 
-/* "v1, v2, ..." into an ae_list: every element a finite number obeying the key's flags. */
-static int set_list(const key_def *k, const char *value, ae_list *out, const char *source,
-                    int line, ae_error *err) {
+/* "v1, v2, ..." into v[0..*n−1], at most max values, every one a finite number obeying the
+ * key's flags; too_many and example complete the messages. */
+static int parse_reals(const key_def *k, const char *value, double *v, size_t max, size_t *n,
+                       const char *too_many, const char *example, const char *source, int line,
+                       ae_error *err) {
   char full[160], buf[MAX_LINE];
   snprintf(full, sizeof full, "%s.%s", k->section, k->key);
   snprintf(buf, sizeof buf, "%s", value);
-  ae_list l = {0};
-  char *item = buf;
-  for (;;) {
+  *n = 0;
+  for (char *item = buf;;) {
     char *comma = strchr(item, ',');
     if (comma) *comma = '\0';
     char *t = trim(item);
     double d;
-    if (l.n == AE_LIST_MAX)
-      return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                          "more than %d values; expected a list of at most %d numbers",
-                          AE_LIST_MAX, AE_LIST_MAX);
+    if (*n == max)
+      return ae_error_set(err, AE_ERR_INPUT, source, line, full, "more than %zu values; %s",
+                          max, too_many);
     if (parse_double(t, &d))
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                          "value %zu '%s' is not a finite number (expected a comma-separated "
-                          "list of numbers such as 0.165, 0.335)", l.n + 1, t);
+                          "value %zu '%s' is not a finite number (expected %s)", *n + 1, t,
+                          example);
     if ((k->flags & KF_POS) && !(d > 0))
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                          "value %zu of %s must be > 0, got %s", l.n + 1, k->key, t);
-    l.v[l.n++] = d;
+                          "value %zu of %s must be > 0, got %s", *n + 1, k->key, t);
+    v[(*n)++] = d;
     if (!comma) break;
     item = comma + 1;
   }
-  *out = l;
   return AE_OK;
+}
+
+static int set_list(const key_def *k, const char *value, ae_list *out, const char *source,
+                    int line, ae_error *err) {
+  ae_list l = {0};
+  int rc = parse_reals(k, value, l.v, AE_LIST_MAX, &l.n,
+                       "expected a list of at most " AE_STR(AE_LIST_MAX) " numbers",
+                       "a comma-separated list of numbers such as 0.165, 0.335", source, line,
+                       err);
+  if (!rc) *out = l;
+  return rc;
+}
+
+/* A matrix's values; its size is checked against the moving dofs in check_matrices. */
+static int set_matrix(const key_def *k, const char *value, ae_matrix *out, const char *source,
+                      int line, ae_error *err) {
+  ae_matrix mat = {0};
+  int rc = parse_reals(k, value, mat.v, AE_MAX_DOFS * AE_MAX_DOFS, &mat.n,
+                       "a matrix is over at most " AE_STR(AE_MAX_DOFS) " dofs",
+                       "the matrix row by row, comma-separated", source, line, err);
+  if (!rc) *out = mat;
+  return rc;
 }
 
 /* "heave, pitch, sway" (or "both") into a mask of AE_DOF_BIT. */
@@ -676,34 +699,6 @@ static int set_dofs(const key_def *k, const char *value, unsigned *mask, const c
     item = comma + 1;
   }
   *mask = m;
-  return AE_OK;
-}
-
-/* "v1, v2, ..." into an ae_matrix (its size is checked against the moving dofs later). */
-static int set_matrix(const key_def *k, const char *value, ae_matrix *out, const char *source,
-                      int line, ae_error *err) {
-  char full[160], buf[MAX_LINE];
-  snprintf(full, sizeof full, "%s.%s", k->section, k->key);
-  snprintf(buf, sizeof buf, "%s", value);
-  ae_matrix mat = {0};
-  for (char *item = buf;;) {
-    char *comma = strchr(item, ',');
-    if (comma) *comma = '\0';
-    char *t = trim(item);
-    double d;
-    if (mat.n == AE_MAX_DOFS * AE_MAX_DOFS)
-      return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                          "more than %d values: a matrix over at most %d dofs",
-                          AE_MAX_DOFS * AE_MAX_DOFS, AE_MAX_DOFS);
-    if (parse_double(t, &d))
-      return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                          "value %zu '%s' is not a finite number (expected the matrix row by "
-                          "row, comma-separated)", mat.n + 1, t);
-    mat.v[mat.n++] = d;
-    if (!comma) break;
-    item = comma + 1;
-  }
-  *out = mat;
   return AE_OK;
 }
 
