@@ -10,6 +10,7 @@
 #ifndef AESIM_AERO_H
 #define AESIM_AERO_H
 
+#include <math.h>
 #include <stddef.h>
 #include "aesim/channel.h"
 #include "aesim/error.h"
@@ -70,6 +71,9 @@ typedef struct ae_aero_model {
   void (*initial)(const void *self, const ae_aero_in *in, double *z0);
   int (*eval)(const void *self, const ae_aero_in *in, ae_aero_out *out, double *zdot,
               ae_error *err);
+  /* 1 if eval may return a non-zero apparent mass Ma (0: Ma is always zero, and the model
+   * skips the additions). */
+  int apparent_mass;
   /* Optional (NULL: every state active). 0 for a state that only an external input drives
    * (e.g. the Küssner gust states: their dynamics do not depend on the motion), which the
    * equilibrium search and the linearisation leave out (ae_model_state_active). */
@@ -102,12 +106,27 @@ void ae_inflow_at_A(const ae_params *p, const ae_aero_in *in, ae_inflow *f);
 /* The loads of a lift C_L (perpendicular to the relative wind) and a drag C_D (along it)
  * on the heave and sway dofs, for a relative wind with inflow angle ψ and dynamic pressure
  * times area qS: F_x = qS (C_L cos ψ − C_D sin ψ), F_y = qS (C_D cos ψ + C_L sin ψ). */
-void ae_lift_drag_loads(double qS, double cl, double cd, double psi, double *Fx, double *Fy);
+static inline void ae_lift_drag_loads(double qS, double cl, double cd, double psi, double *Fx,
+                                      double *Fy) {
+  /* The relative wind points along (cos ψ, −sin ψ) in (X downstream, Z up), lift along
+   * (sin ψ, cos ψ). Inline: it is on the path of every RHS evaluation. */
+  double c = cos(psi), s = sin(psi);
+  *Fx = qS * (cl * c - cd * s);
+  *Fy = qS * (cd * c + cl * s);
+}
 
 /* The common outputs every model reports in ae_aero_out: the angles, the relative speed
  * and the coefficients looked up (cm_ea about the elastic axis). */
-void ae_aero_report(ae_aero_out *out, double alpha, double alpha_eff, double psi, double Vr,
-                    const ae_coeffs *c, double cm_ea);
+static inline void ae_aero_report(ae_aero_out *out, double alpha, double alpha_eff, double psi,
+                                  double Vr, const ae_coeffs *c, double cm_ea) {
+  out->alpha = alpha;
+  out->alpha_eff = alpha_eff;
+  out->psi = psi;
+  out->Vr = Vr;
+  out->cl = c->cl;
+  out->cd = c->cd;
+  out->cm = cm_ea;
+}
 
 /* C_M about the elastic axis from the polar's C_M about its reference point, moved by the
  * normal force's arm: C_M,ea = C_M,ref + (e/c)(C_L cos α + C_D sin α), e the distance of

@@ -25,25 +25,6 @@ void ae_inflow_at_A(const ae_params *p, const ae_aero_in *in, ae_inflow *f) {
   f->psi = atan2(-f->VZ, f->VX);
 }
 
-/* Lift is perpendicular to the relative wind, drag along it: the relative wind points along
- * (cos ψ, −sin ψ) in (X downstream, Z up), lift along (sin ψ, cos ψ). */
-void ae_lift_drag_loads(double qS, double cl, double cd, double psi, double *Fx, double *Fy) {
-  double c = cos(psi), s = sin(psi);
-  *Fx = qS * (cl * c - cd * s);
-  *Fy = qS * (cd * c + cl * s);
-}
-
-void ae_aero_report(ae_aero_out *out, double alpha, double alpha_eff, double psi, double Vr,
-                    const ae_coeffs *c, double cm_ea) {
-  out->alpha = alpha;
-  out->alpha_eff = alpha_eff;
-  out->psi = psi;
-  out->Vr = Vr;
-  out->cl = c->cl;
-  out->cd = c->cd;
-  out->cm = cm_ea;
-}
-
 double ae_moment_to_elastic_axis(const ae_params *p, double alpha, const ae_coeffs *c) {
   /* e/c: reference point upstream of the elastic axis, in chords. */
   double e_c = p->elastic_axis - p->moment_reference;

@@ -231,6 +231,7 @@ const ae_aero_model ae_aero_unsteady = {
     .keys = KEYS,
     .nkeys = NKEYS,
     .check_keys = us_check_keys,
+    .apparent_mass = 1,
     .create = us_create,
     .destroy = us_destroy,
     .nstates = us_nstates,

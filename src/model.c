@@ -38,6 +38,7 @@ struct ae_model {
   const ae_aero_model *aero;
   void *aero_self;
   ae_structure st;
+  int kind[AE_MAX_DOFS]; /* ae_dof_kind of each dof-table entry (the aero loads' index) */
   size_t n_aero;       /* augmented states */
   size_t aero0;        /* index of the first augmented state */
   size_t n_states;
@@ -105,6 +106,7 @@ int ae_model_create(const ae_params *p, const ae_polar *polar, ae_model **out, a
   m->polar = polar;
   m->aero = aero;
   ae_structure_init(&m->st, &m->p);
+  for (size_t i = 0; i < m->st.n; i++) m->kind[i] = (int)m->st.dof[i].kind;
   ae_aero_setup setup = {&m->p, polar, m->p.aero_keys};
   int rc = aero->create(&setup, &m->aero_self, err);
   if (rc) {
@@ -163,26 +165,19 @@ const char *ae_model_state_units(const ae_model *m, size_t i) {
   return i < m->n_states ? m->states[i].units : "";
 }
 
-/* The rigid-body motion by dof kind (0 for a dof the model does not carry). */
-static void motion(const ae_model *m, const double *y, double q[AE_MAX_DOFS],
-                   double qd[AE_MAX_DOFS]) {
-  for (int k = 0; k < AE_MAX_DOFS; k++) {
-    int i = m->st.index[k];
-    q[k] = i >= 0 ? y[m->st.dof[i].q] : 0.0;
-    qd[k] = i >= 0 ? y[m->st.dof[i].qdot] : 0.0;
-  }
-}
-
+/* The rigid-body motion the aero model sees (0 for a dof the model does not carry). Heave
+ * and pitch are always in the dof table (structure.h); sway only when it moves. */
 static void aero_input(const ae_model *m, double t, const double *y, ae_aero_in *in) {
-  double q[AE_MAX_DOFS], qd[AE_MAX_DOFS];
-  motion(m, y, q, qd);
+  const ae_structure *st = &m->st;
+  const ae_dof *x = &st->dof[st->index[AE_DOF_HEAVE]], *th = &st->dof[st->index[AE_DOF_PITCH]];
+  int iy = st->index[AE_DOF_SWAY];
   in->t = t;
-  in->x = q[AE_DOF_HEAVE];
-  in->theta = q[AE_DOF_PITCH];
-  in->y = q[AE_DOF_SWAY];
-  in->xdot = qd[AE_DOF_HEAVE];
-  in->thetadot = qd[AE_DOF_PITCH];
-  in->ydot = qd[AE_DOF_SWAY];
+  in->x = y[x->q];
+  in->theta = y[th->q];
+  in->y = iy >= 0 ? y[st->dof[iy].q] : 0.0;
+  in->xdot = y[x->qdot];
+  in->thetadot = y[th->qdot];
+  in->ydot = iy >= 0 ? y[st->dof[iy].qdot] : 0.0;
   in->U = m->p.U;
   ae_gust_velocity(m->gust, t, m->p.U, m->gust_station, &in->w_g, &in->u_g);
   in->z = y + m->aero0;
@@ -224,17 +219,18 @@ static int evaluate(const ae_model *m, double t, const double *y, double *zdot,
   double damping[AE_MAX_DOFS], spring[AE_MAX_DOFS], f[AE_MAX_DOFS];
   double Mt[AE_MAX_DOFS][AE_MAX_DOFS];
   ae_structure_forces(st, y, y + st->n, damping, spring);
-  for (size_t i = 0; i < st->n; i++) {
-    ae_dof_kind ki = st->dof[i].kind;
-    f[i] = r->aero.F[ki] - damping[i] - spring[i];
-    for (size_t j = 0; j < st->n; j++) Mt[i][j] = st->M[i][j] + r->aero.Ma[ki][st->dof[j].kind];
-  }
-  if (ae_structure_solve(st, (const double (*)[AE_MAX_DOFS])Mt, f, r->qdd))
+  const int *kind = m->kind;
+  int added = m->aero->apparent_mass;
+  for (size_t i = 0; i < st->n; i++) f[i] = r->aero.F[kind[i]] - damping[i] - spring[i];
+  if (added)
+    for (size_t i = 0; i < st->n; i++)
+      for (size_t j = 0; j < st->n; j++) Mt[i][j] = st->M[i][j] + r->aero.Ma[kind[i]][kind[j]];
+  if (ae_structure_solve(st, added ? (const double (*)[AE_MAX_DOFS])Mt : st->M, f, r->qdd))
     return ae_error_set(err, AE_ERR_NUMERIC, NULL, 0, NULL, "singular mass matrix at t = %g s", t);
   for (size_t i = 0; i < st->n; i++) {
-    ae_dof_kind ki = st->dof[i].kind;
-    double F = r->aero.F[ki];
-    for (size_t j = 0; j < st->n; j++) F -= r->aero.Ma[ki][st->dof[j].kind] * r->qdd[j];
+    double F = r->aero.F[kind[i]];
+    if (added)
+      for (size_t j = 0; j < st->n; j++) F -= r->aero.Ma[kind[i]][kind[j]] * r->qdd[j];
     r->F_total[i] = F;
   }
   return AE_OK;
