@@ -78,8 +78,7 @@ static int analyse(const ae_model *m, double U, const double *y_guess, ae_linear
 
 int ae_linear_at_speed(ae_model *m, double U, const double *y_guess, ae_linear_point *pt,
                        ae_error *err) {
-  size_t N = ae_model_nstates(m);
-  if (N > 64) return ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "%zu states: at most 64", N);
+  /* ae_model_create refuses more than AE_MAX_STATES states: pt's arrays hold them all. */
   double U_model = ae_model_params(m)->U;
   ae_model_set_speed(m, U);
   int rc = analyse(m, U, y_guess, pt, err);
