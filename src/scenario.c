@@ -1153,6 +1153,9 @@ static int resolve_typical_section(ae_scenario *s, ae_error *err) {
   if (given(s, "flow", "U"))
     return key_error(s, err, "flow", "U", "a [typical_section] scenario gives its speed as "
                      "typical_section.U_star, not flow.U");
+  if (ae_params_dof_moving(p, AE_DOF_SWAY))
+    return key_error(s, err, "structure", "dofs", "the typical section moves in heave and "
+                     "pitch only: sway needs a [structure] with k_y (not a [typical_section])");
   static const char *const req[] = {"mu", "a_h", "r_alpha", "omega_bar", "U_star", NULL};
   for (const char *const *k = req; *k; k++) {
     int rc = require(s, err, "typical_section", *k, "part of the nondimensional typical section");

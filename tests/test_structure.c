@@ -246,6 +246,17 @@ static void test_refusals(void) {
   refused("dofs = heave, heave\nm = 2\nk_x = 1", "structure.dofs", "listed twice");
   refused("mass_matrix = 2, 0, 0, nan\nk_x = 1\nk_theta = 1", "structure.mass_matrix",
           "not a finite number");
+  refused("mass_matrix = 1, 0, 0, 1, 0, 0, 0, 0, 1, 5\nk_x = 1\nk_theta = 1",
+          "structure.mass_matrix", "more than 9 values");
+  /* The typical section has no sway stiffness to give. */
+  ae_scenario *s = NULL;
+  ae_error err;
+  int rc = ae_scenario_parse("ts.ini", "[typical_section]\nmu = 100\na_h = -0.5\nr_alpha = 0.5\n"
+                             "omega_bar = 0.2\nU_star = 1\n[structure]\ndofs = heave, pitch, sway\n"
+                             "[run]\nt_end = 1\n", ".", NULL, 0, &s, &err);
+  CHECK(rc == AE_ERR_INPUT && !strcmp(err.key, "structure.dofs") && strstr(err.msg, "sway"),
+        "a typical section with sway is refused, naming structure.dofs");
+  ae_scenario_free(s);
 }
 
 int main(void) {
