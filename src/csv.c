@@ -9,15 +9,18 @@
 
 #define FIELD_MAX 128 /* characters of one number, blanks trimmed */
 
-typedef struct reader {
+struct ae_text_reader {
   FILE *f;
   const char *path;
-  const ae_csv_format *fmt;
+  const char *what;     /* file kind, in messages */
+  size_t max_bytes;     /* 0: no limit */
+  const ae_csv_format *fmt; /* NULL for a plain text reader */
   size_t pos, len, bytes; /* in chunk; bytes read so far */
   int eof, line;
   char chunk[1 << 16];
   char buf[AE_CSV_MAX_LINE + 2]; /* one raw line, without its LF */
-} reader;
+};
+typedef struct ae_text_reader reader;
 
 /* Copy at most 60 bytes of s for a message, with non-printable bytes shown as '?', so
  * binary junk cannot garble the error text. */
@@ -50,14 +53,14 @@ static int next_line(reader *r, const char **s, size_t *len, ae_error *err) {
       if (r->len < sizeof r->chunk) {
         if (ferror(r->f))
           return ae_error_set(err, AE_ERR_IO, r->path, r->line, "", "cannot read the %s: %s",
-                              r->fmt->what, strerror(errno));
+                              r->what, strerror(errno));
         r->eof = 1;
       }
       r->bytes += r->len;
-      if (r->fmt->max_bytes && r->bytes > r->fmt->max_bytes)
+      if (r->max_bytes && r->bytes > r->max_bytes)
         return ae_error_set(err, AE_ERR_INPUT, r->path, 0, "",
-                            "file is larger than %zu MiB; expected a %s of at most %zu rows",
-                            r->fmt->max_bytes >> 20, r->fmt->what, r->fmt->max_rows);
+                            "file is larger than %zu MiB; expected a smaller %s",
+                            r->max_bytes >> 20, r->what);
       if (r->len == 0) break;
     }
     const char *p = r->chunk + r->pos, *nl = memchr(p, '\n', r->len - r->pos);
@@ -77,11 +80,12 @@ static int next_line(reader *r, const char **s, size_t *len, ae_error *err) {
   while (b < e && is_blank(*b)) b++;
   if (too_long || e - b > AE_CSV_MAX_LINE)
     return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "",
-                        "line is longer than %d characters; expected a short CSV row",
-                        AE_CSV_MAX_LINE);
+                        "line is longer than %d characters; expected a short %s",
+                        AE_CSV_MAX_LINE, r->fmt ? "CSV row" : "text line");
   if (memchr(b, '\0', (size_t)(e - b)))
     return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "",
-                        "line contains a NUL byte; expected a text CSV file");
+                        "line contains a NUL byte; expected a text %s",
+                        r->fmt ? "CSV file" : r->what);
   *s = b;
   *len = (size_t)(e - b);
   return 1;
@@ -102,6 +106,33 @@ static void expected_headers(const ae_csv_format *fmt, char *buf, size_t size) {
 
 /* The number of columns a valid header names, or an error naming the first column that
  * differs, to point at the mistake. */
+/* Any header (fmt->columns NULL): 1 to AE_CSV_MAX_COLS non-empty names, blanks trimmed. */
+static int parse_any_header(const reader *r, const char *s, size_t len, ae_csv_table *t,
+                            ae_error *err) {
+  size_t count = 0;
+  for (const char *b = s, *end = s + len;; count++) {
+    const char *comma = memchr(b, ',', (size_t)(end - b));
+    const char *e = comma ? comma : end;
+    while (b < e && is_blank(*b)) b++;
+    while (e > b && is_blank(e[-1])) e--;
+    char shown[64];
+    printable(shown, sizeof shown, s, len);
+    if (count == AE_CSV_MAX_COLS)
+      return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "",
+                          "header '%s' has more than %d columns; expected at most %d",
+                          shown, AE_CSV_MAX_COLS, AE_CSV_MAX_COLS);
+    if (e == b || (size_t)(e - b) >= sizeof t->names[0])
+      return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "",
+                          "header '%s': column %zu has %s name; expected comma-separated "
+                          "column names", shown, count + 1, e == b ? "an empty" : "too long a");
+    printable(t->names[count], sizeof t->names[count], b, (size_t)(e - b));
+    if (!comma) break;
+    b = comma + 1;
+  }
+  t->n_cols = count + 1;
+  return AE_OK;
+}
+
 static int parse_header(const reader *r, const char *s, size_t len, size_t *ncol,
                         ae_error *err) {
   const ae_csv_format *fmt = r->fmt;
@@ -161,9 +192,10 @@ static int parse_field(const reader *r, const char *key, const char *s, size_t l
 }
 
 /* Split a data line into exactly ncol numbers. */
-static int parse_row(const reader *r, const char *s, size_t len, size_t ncol, double *v,
-                     ae_error *err) {
-  const ae_csv_format *fmt = r->fmt;
+static int parse_row(const reader *r, const ae_csv_table *t, const char *s, size_t len,
+                     size_t ncol, double *v, ae_error *err) {
+  const char *colname[AE_CSV_MAX_COLS];
+  for (size_t j = 0; j < ncol; j++) colname[j] = r->fmt->columns ? r->fmt->columns[j] : t->names[j];
   const char *field[AE_CSV_MAX_COLS];
   size_t flen[AE_CSV_MAX_COLS], count = 0;
   for (const char *b = s, *end = s + len;; count++) {
@@ -179,14 +211,14 @@ static int parse_row(const reader *r, const char *s, size_t len, size_t ncol, do
     size_t n = 0;
     names[0] = '\0';
     for (size_t j = 0; j < ncol && n < sizeof names; j++)
-      n += (size_t)snprintf(names + n, sizeof names - n, "%s%s", j ? "," : "", fmt->columns[j]);
+      n += (size_t)snprintf(names + n, sizeof names - n, "%s%s", j ? "," : "", colname[j]);
     return ae_error_set(err, AE_ERR_INPUT, r->path, r->line,
-                        count < ncol ? fmt->columns[count] : "",
+                        count < ncol ? colname[count] : "",
                         "row has %zu field%s; expected %zu (%s)", count, count == 1 ? "" : "s",
                         ncol, names);
   }
   for (size_t j = 0; j < ncol; j++) {
-    int rc = parse_field(r, fmt->columns[j], field[j], flen[j], &v[j], err);
+    int rc = parse_field(r, colname[j], field[j], flen[j], &v[j], err);
     if (rc) return rc;
   }
   return AE_OK;
@@ -218,12 +250,18 @@ static int read_lines(reader *r, ae_csv_table *t, ae_error *err) {
   while ((rc = next_line(r, &s, &len, err)) == 1) {
     if (len == 0 || s[0] == '#') continue;
     if (!t->header_line) {
-      if ((rc = parse_header(r, s, len, &t->n_cols, err))) return rc;
+      if (fmt->columns) {
+        if ((rc = parse_header(r, s, len, &t->n_cols, err))) return rc;
+        for (size_t j = 0; j < t->n_cols; j++)
+          snprintf(t->names[j], sizeof t->names[j], "%s", fmt->columns[j]);
+      } else if ((rc = parse_any_header(r, s, len, t, err))) {
+        return rc;
+      }
       t->header_line = r->line;
       continue;
     }
     double v[AE_CSV_MAX_COLS];
-    if ((rc = parse_row(r, s, len, t->n_cols, v, err))) return rc;
+    if ((rc = parse_row(r, t, s, len, t->n_cols, v, err))) return rc;
     if (t->n_rows >= fmt->max_rows)
       return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, "",
                           "more than %zu data rows; expected a smaller table", fmt->max_rows);
@@ -231,37 +269,60 @@ static int read_lines(reader *r, ae_csv_table *t, ae_error *err) {
       return ae_error_set(err, AE_ERR_NOMEM, r->path, r->line, "", "out of memory");
   }
   if (rc) return rc;
-  char want[256];
-  expected_headers(fmt, want, sizeof want);
+  char want[256] = "column names";
+  if (fmt->columns) expected_headers(fmt, want, sizeof want);
+  const char *first = fmt->columns ? fmt->columns[0] : "";
   if (!t->header_line)
-    return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, fmt->columns[0],
+    return ae_error_set(err, AE_ERR_INPUT, r->path, r->line, first,
                         "no header found (the file is empty or only comments); expected the "
                         "header %s", want);
   if (t->n_rows < fmt->min_rows)
     return ae_error_set(err, AE_ERR_INPUT, r->path,
-                        t->n_rows ? t->line[t->n_rows - 1] : t->header_line, fmt->columns[0],
+                        t->n_rows ? t->line[t->n_rows - 1] : t->header_line, first,
                         "the table has %zu data row%s; expected at least %zu", t->n_rows,
                         t->n_rows == 1 ? "" : "s", fmt->min_rows);
   return AE_OK;
 }
 
-int ae_csv_read(const char *path, const ae_csv_format *fmt, ae_csv_table *t, ae_error *err) {
-  memset(t, 0, sizeof *t);
+int ae_text_open(const char *path, const char *what, size_t max_bytes, ae_text_reader **out,
+                 ae_error *err) {
+  *out = NULL;
   FILE *f = fopen(path, "rb");
   if (!f)
-    return ae_error_set(err, AE_ERR_IO, path, 0, "", "cannot open the %s: %s", fmt->what,
+    return ae_error_set(err, AE_ERR_IO, path, 0, "", "cannot open the %s: %s", what,
                         strerror(errno));
   reader *r = malloc(sizeof *r); /* 70 kB: not on a worker thread's stack */
   if (!r) {
     fclose(f);
     return ae_error_set(err, AE_ERR_NOMEM, path, 0, "", "out of memory");
   }
-  r->f = f, r->path = path, r->fmt = fmt;
+  r->f = f, r->path = path, r->what = what, r->max_bytes = max_bytes, r->fmt = NULL;
   r->pos = r->len = r->bytes = 0;
   r->eof = r->line = 0;
-  int rc = read_lines(r, t, err);
+  *out = r;
+  return AE_OK;
+}
+
+int ae_text_next(ae_text_reader *r, const char **s, size_t *len, int *line, ae_error *err) {
+  int rc = next_line(r, s, len, err);
+  *line = r->line;
+  return rc;
+}
+
+void ae_text_close(ae_text_reader *r) {
+  if (!r) return;
+  fclose(r->f);
   free(r);
-  fclose(f);
+}
+
+int ae_csv_read(const char *path, const ae_csv_format *fmt, ae_csv_table *t, ae_error *err) {
+  memset(t, 0, sizeof *t);
+  reader *r = NULL;
+  int rc = ae_text_open(path, fmt->what, fmt->max_bytes, &r, err);
+  if (rc) return rc;
+  r->fmt = fmt;
+  rc = read_lines(r, t, err);
+  ae_text_close(r);
   return rc;
 }
 

@@ -22,7 +22,8 @@
 
 typedef struct ae_csv_format {
   const char *what;           /* the kind of file, in messages: "polar file" */
-  const char *const *columns; /* the column names, in order */
+  const char *const *columns; /* the column names, in order; NULL: any header of 1 to
+                                 AE_CSV_MAX_COLS names (the caller maps them, names[]) */
   size_t n_required;          /* a header names the first k columns, */
   size_t n_columns;           /*   n_required <= k <= n_columns <= AE_CSV_MAX_COLS */
   const char *header_note;    /* units, after the expected headers ("alpha in degrees"), or NULL */
@@ -34,6 +35,7 @@ typedef struct ae_csv_table {
   size_t n_cols;                /* columns the header names (k) */
   size_t n_rows;                /* data rows */
   double *col[AE_CSV_MAX_COLS]; /* col[j][i]: column j of row i (NULL for j >= n_cols) */
+  char names[AE_CSV_MAX_COLS][48]; /* the header's column names, blanks trimmed */
   int *line;                    /* line[i]: the file line of row i (1-based) */
   int header_line;
 } ae_csv_table;
@@ -43,5 +45,16 @@ typedef struct ae_csv_table {
  * a file that breaks the format; AE_ERR_NOMEM. */
 int ae_csv_read(const char *path, const ae_csv_format *fmt, ae_csv_table *t, ae_error *err);
 void ae_csv_free(ae_csv_table *t);
+
+/* The same line reading, limits and messages for the other text formats (polar_io.c: the
+ * OpenFAST and XFOIL polar files): ae_text_next gives the next line with its BOM, CR and
+ * blanks at both ends dropped (not NUL-terminated), and its 1-based number; it returns 1,
+ * 0 at the end of the file, or an error code (line too long, NUL byte, file over
+ * max_bytes, read error). what names the file kind in messages. */
+typedef struct ae_text_reader ae_text_reader;
+int ae_text_open(const char *path, const char *what, size_t max_bytes, ae_text_reader **out,
+                 ae_error *err);
+int ae_text_next(ae_text_reader *r, const char **s, size_t *len, int *line, ae_error *err);
+void ae_text_close(ae_text_reader *r);
 
 #endif

@@ -26,6 +26,7 @@
 #include <string.h>
 
 #include "csv.h"
+#include "polar_internal.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -76,6 +77,7 @@ struct ae_polar {
   double lin[6];    /* ae_polar_linear: cl0, cl_alpha, cd0, cd2, cm0, cm_alpha */
   size_t na;
   double *A; /* Parkinson–Smith coefficients A1, A3, ... */
+  ae_polar_info info; /* where a table came from (polar_io.c fills it for non-CSV files) */
   double store[];
 };
 
@@ -99,6 +101,7 @@ static double wrap_pi(double a) {
 
 static ae_polar *polar_alloc(size_t ndoubles) {
   ae_polar *p = calloc(1, sizeof *p + ndoubles * sizeof(double));
+  if (p) p->info.reynolds = p->info.mach = p->info.ncrit = NAN; /* unknown */
   return p;
 }
 
@@ -457,33 +460,50 @@ static const ae_csv_format polar_csv = {
     .header_note = "alpha in degrees", .min_rows = 2, .max_rows = CSV_MAX_ROWS,
     .max_bytes = CSV_MAX_BYTES};
 
-static int table_from_csv(const char *path, const ae_csv_table *t, ae_interp interp,
-                          ae_extend extend, ae_polar **out, ae_error *err) {
-  int has_cm = t->n_cols == 4;
-  origin o = {path, t->line, "alpha_deg", "deg", 180.0};
-  const double *cols[NCOL] = {t->col[1], t->col[2], has_cm ? t->col[3] : NULL};
+int ae_polar_build_rows(const ae_polar_table_rows *r, ae_interp interp, ae_extend extend,
+                        ae_polar **out, ae_error *err) {
+  *out = NULL;
+  int has_cm = r->cm != NULL;
+  const char *akey = r->alpha_key ? r->alpha_key : "alpha_deg";
+  origin o = {r->path, r->line, akey, "deg", 180.0};
+  const double *cols[NCOL] = {r->cl, r->cd, r->cm};
   int periodic = 0;
-  int rc = validate_rows(&o, t->col[0], cols, t->n_rows, err);
-  if (!rc) rc = check_periodic(&o, t->col[0], cols, t->n_rows, &periodic, err);
+  int rc = check_modes(r->path, interp, extend, err);
+  if (!rc && r->n < 2)
+    rc = ae_error_set(err, AE_ERR_INPUT, r->path, r->n ? r->line[0] : 0, akey,
+                      "the table has %zu row%s; expected at least 2", r->n, r->n == 1 ? "" : "s");
+  if (!rc) rc = validate_rows(&o, r->alpha_deg, cols, r->n, err);
+  if (!rc) rc = check_periodic(&o, r->alpha_deg, cols, r->n, &periodic, err);
   if (rc) return rc;
-  ae_polar *p = table_alloc(t->n_rows, base_name(path), path);
-  if (!p) return ae_error_set(err, AE_ERR_NOMEM, path, 0, "", "out of memory");
+  ae_polar *p = table_alloc(r->n, r->name ? r->name : base_name(r->path), r->path);
+  if (!p) return ae_error_set(err, AE_ERR_NOMEM, r->path, 0, "", "out of memory");
   p->periodic = periodic;
   p->has_cm = has_cm;
-  for (size_t i = 0; i < t->n_rows; i++) {
-    p->x[i] = t->col[0][i] * DEG;
+  for (size_t i = 0; i < r->n; i++) {
+    p->x[i] = r->alpha_deg[i] * DEG;
     if (i > 0 && !(p->x[i] > p->x[i - 1])) {
       free(p);
-      return row_error(&o, i, "alpha_deg", err,
-                       "alpha_deg = %.17g is too close to the previous row's %.17g to stay "
-                       "increasing in radians; expected distinct angles", t->col[0][i],
-                       t->col[0][i - 1]);
+      return row_error(&o, i, akey, err,
+                       "%s = %.17g is too close to the previous row's %.17g to stay "
+                       "increasing in radians; expected distinct angles", akey,
+                       r->alpha_deg[i], r->alpha_deg[i - 1]);
     }
-    p->y[COL_CL][i] = t->col[1][i];
-    p->y[COL_CD][i] = t->col[2][i];
-    p->y[COL_CM][i] = has_cm ? t->col[3][i] : 0.0;
+    p->y[COL_CL][i] = r->cl[i];
+    p->y[COL_CD][i] = r->cd[i];
+    p->y[COL_CM][i] = has_cm ? r->cm[i] : 0.0;
   }
+  if (r->info) p->info = *r->info;
+  else snprintf(p->info.format, sizeof p->info.format, "csv");
+  p->info.note[sizeof p->info.note - 1] = '\0';
   return table_finish(p, interp, extend, &o, out, err);
+}
+
+static int table_from_csv(const char *path, const ae_csv_table *t, ae_interp interp,
+                          ae_extend extend, ae_polar **out, ae_error *err) {
+  ae_polar_table_rows r = {.path = path, .line = t->line, .alpha_deg = t->col[0], .cl = t->col[1],
+                     .cd = t->col[2], .cm = t->n_cols == 4 ? t->col[3] : NULL,
+                     .n = t->n_rows};
+  return ae_polar_build_rows(&r, interp, extend, out, err);
 }
 
 int ae_polar_load_csv(const char *path, ae_interp interp, ae_extend extend, ae_polar **out,
@@ -732,4 +752,10 @@ int ae_polar_refuses_outside_range(const ae_polar *p) {
 int ae_polar_has_cm(const ae_polar *p) { return p && p->has_cm; }
 size_t ae_polar_rows(const ae_polar *p) { return p ? p->n : 0; }
 const char *ae_polar_name(const ae_polar *p) { return p ? p->name : ""; }
+const ae_polar_info *ae_polar_get_info(const ae_polar *p) { return p ? &p->info : NULL; }
+double ae_polar_node_alpha(const ae_polar *p, size_t i) { return i < p->n ? p->x[i] : NAN; }
+void ae_polar_node(const ae_polar *p, size_t i, double *alpha, double *cl) {
+  *alpha = p->x[i];
+  *cl = p->y[COL_CL][i];
+}
 void ae_polar_free(ae_polar *p) { free(p); }

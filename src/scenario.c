@@ -58,6 +58,8 @@ static const char *const kin_choices[] = {"exact", "lecture", NULL};
 static const char *const method_choices[] = {"bdf", "adams", NULL};
 static const char *const model_choices[] = {"table", "linear", "parkinson_smith", NULL};
 static const char *const interp_choices[] = {"linear", "pchip", "akima", NULL};
+/* Same order as ae_polar_format. */
+static const char *const format_choices[] = {"auto", "csv", "openfast", "xfoil", NULL};
 static const char *const extend_choices[] = {"refuse", "viterna", NULL};
 /* structure.dofs: names of ae_dof_kind in order; "both" is heave and pitch. */
 static const char *const dof_names[] = {"heave", "pitch", "sway", NULL};
@@ -175,8 +177,17 @@ static const key_def KEYS[] = {
            "table (CSV file), linear (analytic thin-airfoil-like) or parkinson_smith "
            "(galloping prism polynomial)"),
     {"polar", "file", KK_PATH, P(polar_file), NULL, "-",
-     "CSV polar alpha_deg,cl,cd[,cm], relative to the scenario file (model = table)", 0, NULL,
-     sizeof(((ae_params *)0)->polar_file)},
+     "polar file, relative to the scenario file (model = table): CSV (columns alpha with its "
+     "unit, cl, cd[, cm] in any order and case), an OpenFAST AirfoilInfo file or an XFOIL "
+     "polar save file", 0, NULL, sizeof(((ae_params *)0)->polar_file)},
+    CHOICE("polar", "format", polar_format, "auto", format_choices,
+           "file format: auto (from the content), csv, openfast or xfoil"),
+    NUM("polar", "table", polar_table, "0", "-", KF_NONNEG,
+        "OpenFAST file with several tables: the one to use, 1-based (0: the one nearest "
+        "polar.reynolds, else the first)"),
+    NUM("polar", "reynolds", polar_reynolds, "0", "-", KF_NONNEG,
+        "OpenFAST file with several tables: pick the one with the nearest Reynolds number "
+        "(0: not used)"),
     CHOICE("polar", "interpolation", interp, "pchip", interp_choices,
            "table interpolation: linear, pchip (monotone C1 cubic) or akima (C1)"),
     CHOICE("polar", "extend", extend, "refuse", extend_choices,
@@ -803,7 +814,8 @@ static int set_model_value(const ae_key_spec *spec, const char *value, ae_key_va
 
 _Static_assert(sizeof(ae_method) == sizeof(int) &&
                    sizeof(ae_interp) == sizeof(int) && sizeof(ae_gust_type) == sizeof(int) &&
-                   sizeof(ae_gust_spectrum) == sizeof(int),
+                   sizeof(ae_gust_spectrum) == sizeof(int) &&
+                   sizeof(ae_polar_format) == sizeof(int),
                "choice keys are stored as int");
 
 /* ---------------------------------------------------------------- resolution */
@@ -1113,7 +1125,8 @@ static int resolve_polar(ae_scenario *s, ae_error *err) {
   ae_params *p = &s->p;
   static const char *const lin_keys[] = {"cl0", "cl_alpha", "cd0", "cd2", "cm0", "cm_alpha", NULL};
   static const char *const ps_keys[] = {"A1", "A3", "A5", "A7", NULL};
-  static const char *const table_keys[] = {"file", "interpolation", "extend", NULL};
+  static const char *const table_keys[] = {"file", "interpolation", "extend", "format",
+                                           "table", "reynolds", NULL};
   const char *model = model_choices[p->polar_model];
   const char *const *groups[3] = {table_keys, lin_keys, ps_keys};
   for (int g = 0; g < 3; g++) {
@@ -1124,10 +1137,16 @@ static int resolve_polar(ae_scenario *s, ae_error *err) {
                          "(it belongs to model = %s)", *k, model, model_choices[g]);
   }
   if (p->polar_model != AE_POLAR_TABLE) return AE_OK;
-  int rc = require(s, err, "polar", "file", "model = table needs a CSV polar file");
+  int rc = require(s, err, "polar", "file", "model = table needs a polar file");
   if (rc) return rc;
+  if (p->polar_table != floor(p->polar_table) || p->polar_table > 100)
+    return key_error(s, err, "polar", "table", "table = %g; expected a whole table number, 1 "
+                     "to 100 (or 0)", p->polar_table);
+  if (given(s, "polar", "table") && given(s, "polar", "reynolds"))
+    return key_error(s, err, "polar", "reynolds", "give either polar.table or polar.reynolds, "
+                     "not both");
   return resolve_data_file(s, err, "polar", p->polar_file, sizeof p->polar_file,
-                           "alpha_deg,cl,cd[,cm]");
+                           "alpha_deg,cl,cd[,cm], an OpenFAST airfoil file or an XFOIL polar");
 }
 
 static int section_given(const ae_scenario *s, const char *section) {
@@ -1440,8 +1459,11 @@ const char *ae_scenario_text(const ae_scenario *s) { return s->text ? s->text : 
 int ae_scenario_make_polar(const ae_scenario *s, ae_polar **out, ae_error *err) {
   const ae_params *p = &s->p;
   switch (p->polar_model) {
-  case AE_POLAR_TABLE:
-    return ae_polar_load_csv(p->polar_file, p->interp, p->extend, out, err);
+  case AE_POLAR_TABLE: {
+    ae_polar_load_options o = {p->polar_format, p->interp, p->extend, (int)p->polar_table,
+                               p->polar_reynolds};
+    return ae_polar_load(p->polar_file, &o, out, err);
+  }
   case AE_POLAR_LINEAR:
     return ae_polar_linear(p->lin_cl0, p->lin_cl_alpha, p->lin_cd0, p->lin_cd2, p->lin_cm0,
                            p->lin_cm_alpha, out, err);

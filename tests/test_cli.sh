@@ -196,6 +196,21 @@ fi
 "$AESIM" linear "$SRC/scenarios/naca0012_below_flutter.ini" --speeds 1:2:3 --set flow.rho=-1 -o "$T/bad.h5" > /dev/null 2> "$T/stderr"
 [ $? -eq 2 ] && grep -q "flow.rho" "$T/stderr" && [ ! -e "$T/bad.h5" ] && ok "linear: bad --set value exits 2, names the key, writes nothing" || bad "linear bad set: $(cat "$T/stderr")"
 
+# aesim polar: what a polar file holds; a scenario takes any supported format.
+"$AESIM" polar "$SRC/scenarios/polars/nrel5mw_du40_a17.dat" --json > "$T/polar.json" 2> "$T/stderr"
+[ $? -eq 0 ] && grep -q '"format":"openfast"' "$T/polar.json" && grep -q '"file_unsteady_block":{"alpha0_deg":-3.2' "$T/polar.json" &&
+  ok "polar: the OpenFAST file's format and unsteady block in --json" || bad "polar json: $(cat "$T/polar.json" "$T/stderr")"
+"$AESIM" polar "$SRC/scenarios/polars/naca0012_xfoil_re1e6.pol" > "$T/polar.txt" 2>&1
+[ $? -eq 0 ] && grep -q "xfoil polar, 33 rows" "$T/polar.txt" && grep -q "Reynolds number 1e+06, Mach 0, Ncrit 9" "$T/polar.txt" &&
+  ok "polar: the XFOIL file's rows and header values" || bad "polar xfoil: $(cat "$T/polar.txt")"
+"$AESIM" polar "$T/none.pol" > /dev/null 2> "$T/stderr"; [ $? -eq 4 ] && grep -q "none.pol" "$T/stderr" &&
+  ok "polar: a missing file exits 4 naming it" || bad "polar missing: $(cat "$T/stderr")"
+"$AESIM" polar "$SRC/scenarios/polars/nrel5mw_du40_a17.dat" --table 0 > /dev/null 2>&1; [ $? -eq 1 ] &&
+  ok "polar: --table 0 is a usage error" || bad "polar --table 0"
+"$AESIM" run "$SRC/scenarios/naca0012_below_flutter.ini" --set polar.file=polars/naca0012_xfoil_re1e6.pol \
+  --set run.t_end=1 -o "$T/xf.h5" --json > "$T/xf.json" 2> "$T/stderr"
+[ $? -eq 0 ] && grep -q '"status":"ok"' "$T/xf.json" && ok "run: a scenario with an XFOIL polar file runs" || bad "run xfoil polar: $(cat "$T/stderr")"
+
 # docs/scenario.md documents every key exactly as the program's table says.
 "$AESIM" keys --markdown > "$T/keys.md"
 missing=$(grep -vxFf "$SRC/docs/scenario.md" "$T/keys.md")

@@ -37,6 +37,37 @@ typedef struct ae_coeffs {
 
 typedef struct ae_polar ae_polar;
 
+/* The polar file formats ae_polar_load reads. */
+typedef enum ae_polar_format {
+  AE_POLAR_FORMAT_AUTO = 0,     /* from the content: OpenFAST, XFOIL, else CSV */
+  AE_POLAR_FORMAT_CSV = 1,      /* a header naming the columns, then comma-separated rows */
+  AE_POLAR_FORMAT_OPENFAST = 2, /* OpenFAST AirfoilInfo (AeroDyn v15) airfoil file */
+  AE_POLAR_FORMAT_XFOIL = 3     /* XFOIL's polar save file (PACC) */
+} ae_polar_format;
+
+/* Where a table came from, and what the file says besides the table. */
+typedef struct ae_polar_info {
+  char format[16];   /* "csv", "openfast", "xfoil" ("" for analytic polars) */
+  char title[128];   /* the airfoil's name where the file gives one */
+  double reynolds;   /* Reynolds number, NaN if the file gives none */
+  double mach, ncrit;/* XFOIL: Mach number and e^n transition criterion (NaN otherwise) */
+  int table, n_tables; /* OpenFAST: the table used (1-based) of the file's n_tables */
+  /* OpenFAST InclUAdata block of that table (has_ua): the unsteady-aerodynamics constants
+   * as the file gives them, angles in degrees, slopes per radian. */
+  int has_ua;
+  double ua_alpha0_deg, ua_alpha1_deg, ua_alpha2_deg, ua_c_nalpha, ua_cn1, ua_cn2, ua_cd0,
+      ua_cm0;
+  char note[512];    /* what the reader chose or ignored (columns, tables), or "" */
+} ae_polar_info;
+
+typedef struct ae_polar_load_options {
+  ae_polar_format format;
+  ae_interp interp;
+  ae_extend extend;
+  int table;       /* OpenFAST: the table to use, 1-based; 0: by reynolds, else the first */
+  double reynolds; /* > 0: the OpenFAST table with the nearest Reynolds number */
+} ae_polar_load_options;
+
 /* Load a CSV polar. Errors name the file, the 1-based line and the column (err->file,
  * err->line, err->key). A missing or unreadable file is AE_ERR_IO; anything wrong with the
  * content is AE_ERR_INPUT. Blank lines, `#` comment lines, a UTF-8 BOM, CRLF line ends and
@@ -45,6 +76,18 @@ typedef struct ae_polar ae_polar;
  * (−90°, 0°) and ends in (0°, 90°) (or a full −180…180° table, which needs no extension). */
 AE_API int ae_polar_load_csv(const char *path, ae_interp interp, ae_extend extend,
                              ae_polar **out, ae_error *err);
+
+/* Load a polar file of any supported format (polar_io.c, docs/models.md "Polar files"):
+ * - csv: a header naming the columns in any case, with blanks and a unit in parentheses or
+ *   brackets (`alpha_deg`, `Alpha (deg)`, `AoA [rad]`, `cl`, `CL`, `Cd`, `cm`): the angle
+ *   column must say its unit; other columns are ignored and named in info.note;
+ * - openfast: the AirfoilInfo file of OpenFAST's AeroDyn (one or several tables, each with
+ *   its Reynolds number and optional unsteady-aerodynamics block);
+ * - xfoil: a polar saved by XFOIL (rows sorted by α; Reynolds, Mach, Ncrit kept).
+ * Errors name the file, the line and the key or column. */
+AE_API int ae_polar_load(const char *path, const ae_polar_load_options *o, ae_polar **out,
+                         ae_error *err);
+AE_API const char *ae_polar_format_name(ae_polar_format f);
 
 /* Build a polar from arrays (α in radians, strictly increasing). cm may be NULL (then 0).
  * name labels error messages. Same validation as the CSV loader. */
@@ -91,7 +134,36 @@ AE_API int ae_polar_refuses_outside_range(const ae_polar *p);
 AE_API int ae_polar_has_cm(const ae_polar *p); /* table: has a cm column; linear: 1;
                                                   Parkinson–Smith: 0 (C_M ≡ 0) */
 AE_API size_t ae_polar_rows(const ae_polar *p); /* 0 for analytic polars */
+/* The angle of table row i < ae_polar_rows(p), radians. */
+AE_API double ae_polar_node_alpha(const ae_polar *p, size_t i);
 AE_API const char *ae_polar_name(const ae_polar *p);
+/* Where the polar came from (never NULL for a valid p). */
+AE_API const ae_polar_info *ae_polar_get_info(const ae_polar *p);
+
+/* What a table says about the section, for `aesim polar` and the dynamic-stall defaults:
+ * the zero-lift angle α0 nearest 0 (within ±20°, by the interpolant; NaN if none); the
+ * attached-flow lift line, the steepest least-squares line through the table nodes of a
+ * 6° window near α0 whose zero lies within 2° of α0 (slope C_Lα, zero α0,lin: a measured
+ * table's scatter near α0 can make the local slope anything); the normal-force slope; the stall angles as OpenFAST's
+ * alpha1/alpha2 (the separation point f falls to 0.7, above and below α0); C_D and C_M at
+ * α0; the extreme C_L within 30° of α0 and the smallest C_D within 20°. */
+typedef struct ae_polar_summary {
+  double alpha_lo_deg, alpha_hi_deg;     /* the data's range */
+  double alpha0_deg;                     /* zero lift */
+  double alpha0_lin_deg;                 /* zero of the attached-flow lift line */
+  double cl_alpha, cn_alpha;             /* dC_L/dα, dC_N/dα at α0, 1/rad */
+  double alpha_stall_deg, cl_max;        /* positive stall */
+  double alpha_stall_neg_deg, cl_min;    /* negative stall */
+  double cd0, cm0;                       /* at α0 */
+  double cd_min, alpha_cd_min_deg;
+} ae_polar_summary;
+AE_API int ae_polar_summarize(const ae_polar *p, ae_polar_summary *s, ae_error *err);
+
+/* The Kirchhoff separation point f(α) the table implies, C_L = C_Lα (α − α0,lin) ((1 + √f)/2)²,
+ * so f = (2 √(C_L / (C_Lα (α − α0,lin))) − 1)², clipped to [0, 1] (Hansen, Gaunaa & Madsen,
+ * Risø-R-1354, 2004, sec. 2); 1 on the lift line. NaN where the polar cannot be evaluated. */
+AE_API double ae_polar_separation(const ae_polar *p, const ae_polar_summary *s,
+                                  double alpha_rad);
 
 AE_API const char *ae_interp_name(ae_interp i);
 AE_API const char *ae_extend_name(ae_extend e);

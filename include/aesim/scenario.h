@@ -107,6 +107,9 @@ typedef struct ae_params {
   /* [polar] */
   ae_polar_model polar_model;
   char polar_file[1024]; /* resolved path (relative to the scenario's directory) */
+  ae_polar_format polar_format;
+  double polar_table;    /* OpenFAST table, 1-based (0: by Reynolds number or the first) */
+  double polar_reynolds; /* > 0: the OpenFAST table nearest this Reynolds number */
   ae_interp interp;
   ae_extend extend;
   double moment_reference; /* polar's C_M reference point, fraction of chord from the LE */

@@ -21,6 +21,7 @@ static const char USAGE[] =
     "  compare SCENARIO  linear prediction vs nonlinear runs; flutter speed found both ways\n"
     "  sweep SCENARIO    bifurcation sweep: verdict and LCO amplitude vs any scenario key\n"
     "  keys              list every scenario key with units and default\n"
+    "  polar FILE        what a polar file holds as aesim reads it (CSV, OpenFAST, XFOIL)\n"
     "\n"
     "options:\n"
     "  -h, --help        this help (aesim COMMAND --help for a command's)\n"
@@ -37,6 +38,7 @@ static const struct {
     {"compare", cli_compare},
     {"sweep", cli_sweep},
     {"keys", cli_keys},
+    {"polar", cli_polar},
 };
 
 int main(int argc, char **argv) {

@@ -1,0 +1,27 @@
+/* aesim (internal) — building a table polar from rows read by any of the file readers
+ * (polar.c's CSV reader, polar_io.c's OpenFAST, XFOIL and tolerant-CSV readers), with the
+ * same checks and file:line messages for all of them. */
+#ifndef AESIM_POLAR_INTERNAL_H
+#define AESIM_POLAR_INTERNAL_H
+
+#include <stddef.h>
+#include "aesim/polar.h"
+
+typedef struct ae_polar_table_rows {
+  const char *path;      /* the file, for messages and the polar's source */
+  const char *name;      /* the polar's name (NULL: the file name) */
+  const int *line;       /* the file line of each row */
+  const char *alpha_key; /* the angle column's name in messages (NULL: "alpha_deg") */
+  const double *alpha_deg, *cl, *cd, *cm; /* cm may be NULL (then 0) */
+  size_t n;
+  const ae_polar_info *info; /* NULL: a plain CSV table */
+} ae_polar_table_rows;
+
+/* Validate (finite, α strictly increasing, C_D >= 0, periodic ends) and build. */
+int ae_polar_build_rows(const ae_polar_table_rows *r, ae_interp interp, ae_extend extend,
+                        ae_polar **out, ae_error *err);
+
+/* Node i of a table polar: α (rad) and C_L. */
+void ae_polar_node(const ae_polar *p, size_t i, double *alpha, double *cl);
+
+#endif
