@@ -26,6 +26,8 @@ typedef struct ae_aero_in {
                                   downstream) */
   double xdot, thetadot, ydot; /* their rates */
   double U;                    /* mean wind speed, m/s */
+  double alpha0;               /* mean incidence, rad (prescribed when [motion] target =
+                                  incidence, else the scenario's alpha0) */
   double w_g, u_g;             /* vertical (positive up) and along-wind gust, m/s, at the
                                   model's gust station (gust_station below) */
   const double *z;             /* the model's own states */

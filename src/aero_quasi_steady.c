@@ -45,7 +45,7 @@ static int qs_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   const ae_params *p = q->p;
   ae_inflow f;
   ae_inflow_at_A(p, in, &f);
-  double alpha = p->alpha0 + in->theta - f.psi;
+  double alpha = in->alpha0 + in->theta - f.psi;
   ae_coeffs c;
   int rc = ae_polar_eval(q->polar, alpha, &c, err);
   if (rc) return rc;

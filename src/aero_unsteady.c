@@ -161,7 +161,7 @@ static int us_kinematics(const us *u, const ae_aero_in *in, kin *k, ae_error *er
   double v34 = in->xdot - u->b * (0.5 - u->a) * in->thetadot;
   k->vz = v34 - in->w_g;
   double inv = k->V > 0 ? 1.0 / k->V : 0.0;
-  k->a34 = u->p->alpha0 + in->theta - v34 * inv;
+  k->a34 = in->alpha0 + in->theta - v34 * inv;
   k->ag = in->w_g * inv;
   k->psi = k->vz * inv;
   return AE_OK;
@@ -210,7 +210,7 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   double alpha_e = us_lags(u, &k, in->z, zdot);
   ae_coeffs c;
   if ((rc = ae_polar_eval(u->polar, alpha_e, &c, err))) return rc;
-  double alpha = p->alpha0 + in->theta - k.psi; /* chord to the kinematic inflow */
+  double alpha = in->alpha0 + in->theta - k.psi; /* chord to the kinematic inflow */
   double cm_ea = ae_moment_to_elastic_axis(p, alpha, &c);
   double qS = 0.5 * p->rho * k.V * k.V * p->area;
   double b = u->b, pr = M_PI * p->rho * b * b;

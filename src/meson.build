@@ -11,6 +11,7 @@ aesim_sources = files(
   'aero_common.c',
   'gust.c',
   'structure.c',
+  'motion.c',
   'model.c',
   'simulate.c',
   'run.c',

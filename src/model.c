@@ -9,6 +9,7 @@
 
 #include "aero.h"
 #include "aesim/gust.h"
+#include "motion.h"
 #include "structure.h"
 
 /* Output channels common to every aerodynamic model, before the per-dof loads. */
@@ -47,6 +48,11 @@ struct ae_model {
   ae_channel *out;     /* output channels, in the order of ae_model_outputs() */
   size_t n_aero_out;   /* of which the aerodynamic model's own, at the end */
   ae_gust *gust;       /* NULL without a [gust] */
+  ae_motion *motion;   /* NULL without a [motion] */
+  int presc;           /* dof-table index of the prescribed dof, −1 if none */
+  int incidence;       /* the motion drives alpha0 */
+  ae_channel motion_ch[2];
+  char motion_names[2][32];
   double gust_station; /* where the aero model samples the gust, m downstream of the LE */
 };
 
@@ -63,7 +69,8 @@ static int build_tables(ae_model *m, ae_error *err) {
                         m->aero->name, AE_MAX_STATES);
   m->states = calloc(m->n_states, sizeof *m->states);
   m->n_aero_out = m->aero->nchannels ? m->aero->nchannels(m->aero_self) : 0;
-  m->n_out = N_FIXED_CHANNELS + 2 * st->n + m->n_aero_out;
+  size_t n_motion = m->motion ? 2 : 0;
+  m->n_out = N_FIXED_CHANNELS + 2 * st->n + n_motion + m->n_aero_out;
   m->out = calloc(m->n_out, sizeof *m->out);
   if (!m->states || !m->out) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   for (size_t i = 0; i < st->n; i++) {
@@ -90,6 +97,19 @@ static int build_tables(ae_model *m, ae_error *err) {
   for (size_t i = 0; i < st->n; i++)
     m->out[k++] = (ae_channel){st->dof[i].accel_name, st->dof[i].accel_units, "acceleration"};
   for (size_t i = 0; i < COUNT(TAIL_CHANNELS); i++) m->out[k++] = TAIL_CHANNELS[i];
+  if (m->motion) {
+    /* The prescribed value and rate (the dof's own states are not integrated). */
+    const ae_dof *d = m->presc >= 0 ? &st->dof[m->presc] : NULL;
+    snprintf(m->motion_names[0], sizeof m->motion_names[0], "%s_prescribed", d ? d->name : "alpha0");
+    snprintf(m->motion_names[1], sizeof m->motion_names[1], "%s_prescribed",
+             d ? d->rate_name : "alpha0dot");
+    m->motion_ch[0] = (ae_channel){m->motion_names[0], d ? d->units : "rad",
+                                   "prescribed motion ([motion])"};
+    m->motion_ch[1] = (ae_channel){m->motion_names[1], d ? d->rate_units : "rad/s",
+                                   "rate of the prescribed motion"};
+    m->out[k++] = m->motion_ch[0];
+    m->out[k++] = m->motion_ch[1];
+  }
   for (size_t i = 0; i < m->n_aero_out; i++) m->out[k++] = *m->aero->channel(m->aero_self, i);
   return AE_OK;
 }
@@ -114,6 +134,15 @@ int ae_model_create(const ae_params *p, const ae_polar *polar, ae_model **out, a
     return rc;
   }
   m->n_aero = aero->nstates(m->aero_self);
+  m->presc = -1;
+  if ((rc = ae_motion_create(&m->p, &m->motion, err))) {
+    ae_model_free(m);
+    return rc;
+  }
+  if (m->motion) {
+    m->incidence = p->motion_target == AE_MOTION_INCIDENCE;
+    if (!m->incidence) m->presc = m->st.index[p->motion_target - 1];
+  }
   /* Point A lies a distance b1 upstream of the elastic axis, elastic_axis·c behind the LE. */
   m->gust_station = aero->gust_station ? aero->gust_station(m->aero_self)
                                        : p->elastic_axis * p->chord - p->b1;
@@ -130,6 +159,7 @@ void ae_model_free(ae_model *m) {
   if (!m) return;
   if (m->aero_self) m->aero->destroy(m->aero_self);
   ae_gust_free(m->gust);
+  ae_motion_free(m->motion);
   free(m->states);
   free(m->out);
   free(m);
@@ -167,17 +197,44 @@ const char *ae_model_state_units(const ae_model *m, size_t i) {
 
 /* The rigid-body motion the aero model sees (0 for a dof the model does not carry). Heave
  * and pitch are always in the dof table (structure.h); sway only when it moves. */
-static void aero_input(const ae_model *m, double t, const double *y, ae_aero_in *in) {
+/* The displacements and rates in dof-table order, with a prescribed dof's from the motion
+ * (its own states are not integrated), and its acceleration. */
+typedef struct motion_state {
+  double q[AE_MAX_DOFS], qdot[AE_MAX_DOFS];
+  double qddot_p; /* the prescribed dof's acceleration (0 without one) */
+  double alpha0;  /* the incidence */
+  double value, rate; /* the prescribed value and rate, for output */
+} motion_state;
+
+static void motion_state_at(const ae_model *m, double t, const double *y, motion_state *ms) {
   const ae_structure *st = &m->st;
-  const ae_dof *x = &st->dof[st->index[AE_DOF_HEAVE]], *th = &st->dof[st->index[AE_DOF_PITCH]];
-  int iy = st->index[AE_DOF_SWAY];
+  for (size_t i = 0; i < st->n; i++) ms->q[i] = y[st->dof[i].q], ms->qdot[i] = y[st->dof[i].qdot];
+  ms->qddot_p = ms->value = ms->rate = 0;
+  ms->alpha0 = m->p.alpha0;
+  if (!m->motion) return;
+  double q, qd, qdd;
+  ae_motion_eval(m->motion, t, &q, &qd, &qdd);
+  ms->value = q, ms->rate = qd;
+  if (m->incidence) {
+    ms->alpha0 = m->p.alpha0 + q;
+  } else {
+    ms->q[m->presc] = q, ms->qdot[m->presc] = qd;
+    ms->qddot_p = qdd;
+  }
+}
+
+static void aero_input_ms(const ae_model *m, double t, const double *y, const motion_state *ms,
+                          ae_aero_in *in) {
+  const ae_structure *st = &m->st;
+  int ix = st->index[AE_DOF_HEAVE], ith = st->index[AE_DOF_PITCH], iy = st->index[AE_DOF_SWAY];
   in->t = t;
-  in->x = y[x->q];
-  in->theta = y[th->q];
-  in->y = iy >= 0 ? y[st->dof[iy].q] : 0.0;
-  in->xdot = y[x->qdot];
-  in->thetadot = y[th->qdot];
-  in->ydot = iy >= 0 ? y[st->dof[iy].qdot] : 0.0;
+  in->x = ms->q[ix];
+  in->theta = ms->q[ith];
+  in->y = iy >= 0 ? ms->q[iy] : 0.0;
+  in->xdot = ms->qdot[ix];
+  in->thetadot = ms->qdot[ith];
+  in->ydot = iy >= 0 ? ms->qdot[iy] : 0.0;
+  in->alpha0 = ms->alpha0;
   in->U = m->p.U;
   ae_gust_velocity(m->gust, t, m->p.U, m->gust_station, &in->w_g, &in->u_g);
   in->z = y + m->aero0;
@@ -191,8 +248,17 @@ int ae_model_initial_state(const ae_model *m, double *y0, ae_error *err) {
     y0[d->q] = m->p.q0[d->kind];
     y0[d->qdot] = m->p.qdot0[d->kind];
   }
+  /* The aerodynamic states start at rest for the motion's value before it starts (a step
+   * at t = 0 then gives the indicial response). */
+  motion_state ms;
+  motion_state_at(m, 0.0, y0, &ms);
+  if (m->motion) {
+    double before = ae_motion_initial(m->motion);
+    if (m->incidence) ms.alpha0 = m->p.alpha0 + before;
+    else ms.q[m->presc] = before, ms.qdot[m->presc] = 0;
+  }
   ae_aero_in in;
-  aero_input(m, 0.0, y0, &in);
+  aero_input_ms(m, 0.0, y0, &ms, &in);
   m->aero->initial(m->aero_self, &in, y0 + m->aero0);
   return AE_OK;
 }
@@ -204,6 +270,7 @@ double ae_model_mechanical_energy(const ae_model *m, const double *y) {
 /* The accelerations from (M_s + M_a) q̈ = F − C_s q̇ − K_s g(q) − k3∘q³ over the moving dofs,
  * and the aerodynamic loads including the apparent-mass part. */
 typedef struct eval_result {
+  motion_state ms;
   ae_aero_in in;
   ae_aero_out aero;
   double qdd[AE_MAX_DOFS];     /* by table index */
@@ -213,20 +280,29 @@ typedef struct eval_result {
 static int evaluate(const ae_model *m, double t, const double *y, double *zdot,
                     eval_result *r, ae_error *err) {
   const ae_structure *st = &m->st;
-  aero_input(m, t, y, &r->in);
+  motion_state_at(m, t, y, &r->ms);
+  aero_input_ms(m, t, y, &r->ms, &r->in);
   int rc = m->aero->eval(m->aero_self, &r->in, &r->aero, zdot, err);
   if (rc) return rc;
   double damping[AE_MAX_DOFS], spring[AE_MAX_DOFS], f[AE_MAX_DOFS];
   double Mt[AE_MAX_DOFS][AE_MAX_DOFS];
-  ae_structure_forces(st, y, y + st->n, damping, spring);
+  /* With a prescribed dof its own q, q̇ (from the motion) enter the coupled forces; without
+   * one the state's, to the last bit as before. */
+  ae_structure_forces(st, m->motion ? r->ms.q : y, m->motion ? r->ms.qdot : y + st->n, damping,
+                      spring);
   const int *kind = m->kind;
-  int added = m->aero->apparent_mass;
+  int added = m->aero->apparent_mass || m->presc >= 0;
   for (size_t i = 0; i < st->n; i++) f[i] = r->aero.F[kind[i]] - damping[i] - spring[i];
   if (added)
     for (size_t i = 0; i < st->n; i++)
       for (size_t j = 0; j < st->n; j++) Mt[i][j] = st->M[i][j] + r->aero.Ma[kind[i]][kind[j]];
+  /* The prescribed dof's acceleration loads the free ones through the (structural and
+   * apparent) mass coupling: M_fp q̈_p moves to the right-hand side. */
+  if (m->presc >= 0)
+    for (size_t i = 0; i < st->n; i++) f[i] -= Mt[i][m->presc] * r->ms.qddot_p;
   if (ae_structure_solve(st, added ? (const double (*)[AE_MAX_DOFS])Mt : st->M, f, r->qdd))
     return ae_error_set(err, AE_ERR_NUMERIC, NULL, 0, NULL, "singular mass matrix at t = %g s", t);
+  if (m->presc >= 0) r->qdd[m->presc] = r->ms.qddot_p;
   for (size_t i = 0; i < st->n; i++) {
     double F = r->aero.F[kind[i]];
     if (added)
@@ -245,8 +321,8 @@ int ae_model_rhs(const ae_model *m, double t, const double *y, double *ydot, ae_
   for (size_t i = 0; i < st->n; i++) {
     const ae_dof *d = &st->dof[i];
     ydot[d->q] = d->moving ? y[d->qdot] : 0.0;
-    ydot[d->qdot] = r.qdd[i];
-    work += r.F_total[i] * y[d->qdot];
+    ydot[d->qdot] = d->moving ? r.qdd[i] : 0.0;
+    work += r.F_total[i] * (m->motion ? r.ms.qdot[i] : y[d->qdot]);
   }
   size_t w = m->aero0 + m->n_aero;
   ydot[w] = work;
@@ -282,6 +358,10 @@ int ae_model_outputs(const ae_model *m, double t, const double *y, double *out, 
   out[k++] = ae_model_mechanical_energy(m, y);
   out[k++] = r.in.w_g;
   out[k++] = r.in.u_g;
+  if (m->motion) {
+    out[k++] = r.ms.value;
+    out[k++] = r.ms.rate;
+  }
   if (m->n_aero_out) m->aero->channel_values(m->aero_self, &r.in, &r.aero, out + k);
   return AE_OK;
 }

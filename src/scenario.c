@@ -58,6 +58,9 @@ static const char *const kin_choices[] = {"exact", "lecture", NULL};
 static const char *const method_choices[] = {"bdf", "adams", NULL};
 static const char *const model_choices[] = {"table", "linear", "parkinson_smith", NULL};
 static const char *const interp_choices[] = {"linear", "pchip", "akima", NULL};
+/* Same order as ae_motion_target / ae_motion_type. */
+static const char *const motion_target_choices[] = {"none", "heave", "pitch", "sway", "incidence", NULL};
+static const char *const motion_type_choices[] = {"step", "harmonic", "file", NULL};
 /* Same order as ae_polar_format. */
 static const char *const format_choices[] = {"auto", "csv", "openfast", "xfoil", NULL};
 static const char *const extend_choices[] = {"refuse", "viterna", NULL};
@@ -88,6 +91,7 @@ static const char *const alpha_limit_choices[] = {"auto", "polar", "none", NULL}
  * scratch area: the "alternatives" (lecture k, c, l; damping ratios; static unbalance). */
 typedef struct alt_values {
   double k, c, l, zeta_x, zeta_theta, zeta_y, static_unbalance;
+  double mean_deg, amplitude_deg; /* [motion] angles in degrees */
 } alt_values;
 
 static const key_def KEYS[] = {
@@ -126,8 +130,9 @@ static const key_def KEYS[] = {
      "sway damping ratio, c_y = 2*zeta_y*sqrt(k_y*m)", KF_NONNEG, NULL, 1},
     {"structure", "dofs", KK_DOFS, P(moving_dofs), "heave, pitch", "-",
      "moving degrees of freedom, a comma-separated list of heave, pitch, sway (both = heave, "
-     "pitch); a locked dof stays at 0. Sway y is the along-wind displacement, resisted by "
-     "k_y, c_y and loaded by the drag; its mass is m", 0, NULL, 0},
+     "pitch; none = a fixed section, with a [motion]); a locked dof stays at 0. Sway y is "
+     "the along-wind displacement, resisted by k_y, c_y and loaded by the drag; its mass is m",
+     0, NULL, 0},
     MATRIX("structure", "mass_matrix", mass_matrix, "kg/m, kg*m/m, kg*m^2/m",
            "full mass matrix over the moving dofs (order heave, pitch, sway), row by row, "
            "symmetric positive definite; replaces m, J, x_cg (m is then its heave or sway "
@@ -208,6 +213,32 @@ static const key_def KEYS[] = {
     NUM("polar", "A3", ps_A[1], "168", "-", 0, "model = parkinson_smith"),
     NUM("polar", "A5", ps_A[2], "6270", "-", 0, "model = parkinson_smith"),
     NUM("polar", "A7", ps_A[3], "59900", "-", 0, "model = parkinson_smith"),
+    /* [motion] (motion.h; docs/models.md "Prescribed motion") */
+    CHOICE("motion", "target", motion_target, "none", motion_target_choices,
+           "what is prescribed: none, heave, pitch, sway (that dof is driven, the others are "
+           "free as structure.dofs says) or incidence (alpha0 itself, the section fixed unless "
+           "dofs move)"),
+    CHOICE("motion", "type", motion_type, "step", motion_type_choices,
+           "step (mean, then mean + amplitude from start_time), harmonic (mean + amplitude "
+           "sin(omega (t - start_time) + phase)) or file (a CSV record)"),
+    NUM("motion", "mean", motion_mean, "0", "m or rad", 0,
+        "value before the step, or the harmonic's mean (SI: m for heave and sway, rad for "
+        "pitch and incidence; or mean_deg)"),
+    {"motion", "mean_deg", KK_NUM, 0, NULL, "deg", "the mean of an angle in degrees", 0, NULL, 1},
+    NUM("motion", "amplitude", motion_amplitude, "0", "m or rad", 0,
+        "step size or harmonic amplitude (SI; or amplitude_deg)"),
+    {"motion", "amplitude_deg", KK_NUM, 0, NULL, "deg", "the amplitude of an angle in degrees", 0,
+     NULL, 1},
+    NUM("motion", "frequency_hz", motion_frequency_hz, NULL, "Hz", KF_POS,
+        "harmonic: frequency (or reduced_frequency)"),
+    NUM("motion", "reduced_frequency", motion_reduced_frequency, NULL, "-", KF_POS,
+        "harmonic: k = omega b / U, b the semichord"),
+    DEGK("motion", "phase_deg", motion_phase, "0", "deg", 0, "harmonic: phase at start_time"),
+    NUM("motion", "start_time", motion_start_time, "0", "s", KF_NONNEG,
+        "when the step or the harmonic starts (held at its starting value, at rest, before)"),
+    {"motion", "file", KK_PATH, P(motion_file), NULL, "-",
+     "type = file: CSV time_s,value[,rate] (SI), linearly interpolated, relative to the "
+     "scenario file", 0, NULL, sizeof(((ae_params *)0)->motion_file)},
     /* [initial] */
     NUM("initial", "x", q0[AE_DOF_HEAVE], "0", "m", 0, "initial heave"),
     DEGK("initial", "theta_deg", q0[AE_DOF_PITCH], "0", "deg", 0, "initial pitch"),
@@ -341,6 +372,8 @@ static double *alt_slot(alt_values *a, const char *key) {
   if (!strcmp(key, "zeta_x")) return &a->zeta_x;
   if (!strcmp(key, "zeta_theta")) return &a->zeta_theta;
   if (!strcmp(key, "zeta_y")) return &a->zeta_y;
+  if (!strcmp(key, "mean_deg")) return &a->mean_deg;
+  if (!strcmp(key, "amplitude_deg")) return &a->amplitude_deg;
   if (!strcmp(key, "static_unbalance")) return &a->static_unbalance;
   return NULL;
 }
@@ -697,6 +730,10 @@ static int set_dofs(const key_def *k, const char *value, unsigned *mask, const c
     char *t = trim(item);
     unsigned bit = 0;
     if (!strcmp(t, "both")) bit = AE_DOF_BIT(AE_DOF_HEAVE) | AE_DOF_BIT(AE_DOF_PITCH);
+    if (!strcmp(t, "none") && !comma && item == buf) { /* a fixed section (with a [motion]) */
+      *mask = 0;
+      return AE_OK;
+    }
     for (int i = 0; dof_names[i]; i++)
       if (!strcmp(t, dof_names[i])) bit = AE_DOF_BIT(i);
     if (!bit)
@@ -815,7 +852,8 @@ static int set_model_value(const ae_key_spec *spec, const char *value, ae_key_va
 _Static_assert(sizeof(ae_method) == sizeof(int) &&
                    sizeof(ae_interp) == sizeof(int) && sizeof(ae_gust_type) == sizeof(int) &&
                    sizeof(ae_gust_spectrum) == sizeof(int) &&
-                   sizeof(ae_polar_format) == sizeof(int),
+                   sizeof(ae_polar_format) == sizeof(int) &&
+                   sizeof(ae_motion_target) == sizeof(int) && sizeof(ae_motion_type) == sizeof(int),
                "choice keys are stored as int");
 
 /* ---------------------------------------------------------------- resolution */
@@ -1303,10 +1341,72 @@ static int resolve_gust(ae_scenario *s, ae_error *err) {
   return AE_OK;
 }
 
+/* [motion], before the structure: a prescribed dof does not move freely (structure.dofs
+ * must not list it; by default it leaves the default list). */
+static int resolve_motion_dof(ae_scenario *s, const alt_values *alt, ae_error *err) {
+  ae_params *p = &s->p;
+  static const char *const keys[] = {"type", "mean", "mean_deg", "amplitude", "amplitude_deg",
+                                     "frequency_hz", "reduced_frequency", "phase_deg",
+                                     "start_time", "file", NULL};
+  if (p->motion_target == AE_MOTION_NONE) {
+    for (const char *const *k = keys; *k; k++)
+      if (given(s, "motion", *k))
+        return key_error(s, err, "motion", *k, "motion.target is none: set it to heave, pitch, "
+                         "sway or incidence, or remove %s", *k);
+    return AE_OK;
+  }
+  int angle = p->motion_target == AE_MOTION_PITCH || p->motion_target == AE_MOTION_INCIDENCE;
+  int rc;
+  if ((rc = exclusive(s, err, "motion", "mean", "mean_deg")) ||
+      (rc = exclusive(s, err, "motion", "amplitude", "amplitude_deg")) ||
+      (rc = exclusive(s, err, "motion", "frequency_hz", "reduced_frequency")))
+    return rc;
+  if (!angle && (given(s, "motion", "mean_deg") || given(s, "motion", "amplitude_deg")))
+    return key_error(s, err, "motion", given(s, "motion", "mean_deg") ? "mean_deg" : "amplitude_deg",
+                     "the target %s is a length: give mean and amplitude in m",
+                     motion_target_choices[p->motion_target]);
+  if (given(s, "motion", "mean_deg")) p->motion_mean = alt->mean_deg * DEG;
+  if (given(s, "motion", "amplitude_deg")) p->motion_amplitude = alt->amplitude_deg * DEG;
+  if (p->motion_target != AE_MOTION_INCIDENCE) {
+    ae_dof_kind kind = (ae_dof_kind)(p->motion_target - 1);
+    if (given(s, "structure", "dofs") && ae_params_dof_moving(p, kind))
+      return key_error(s, err, "structure", "dofs", "structure.dofs lists %s, which "
+                       "motion.target prescribes: remove it from dofs (a dof is either free or "
+                       "driven)", dof_names[kind]);
+    p->moving_dofs &= ~AE_DOF_BIT(kind);
+  }
+  return AE_OK;
+}
+
+/* [motion], once the speed is known: the harmonic's frequency, the record's file. */
+static int resolve_motion(ae_scenario *s, ae_error *err) {
+  ae_params *p = &s->p;
+  if (p->motion_target == AE_MOTION_NONE) return AE_OK;
+  int harmonic = p->motion_type == AE_MOTION_HARMONIC, file = p->motion_type == AE_MOTION_FILE;
+  static const char *const harmonic_keys[] = {"frequency_hz", "reduced_frequency", "phase_deg", NULL};
+  for (const char *const *k = harmonic_keys; !harmonic && *k; k++)
+    if (given(s, "motion", *k))
+      return key_error(s, err, "motion", *k, "%s applies to type = harmonic only", *k);
+  if (!file && given(s, "motion", "file"))
+    return key_error(s, err, "motion", "file", "file applies to type = file only");
+  if (harmonic && !given(s, "motion", "frequency_hz") && !given(s, "motion", "reduced_frequency"))
+    return require(s, err, "motion", "frequency_hz", "a harmonic motion needs frequency_hz or "
+                   "reduced_frequency");
+  if (harmonic && given(s, "motion", "reduced_frequency") && !(p->U > 0))
+    return key_error(s, err, "motion", "reduced_frequency", "k = omega b/U needs a wind speed "
+                     "U > 0; give frequency_hz instead");
+  if (!file) return AE_OK;
+  int rc = require(s, err, "motion", "file", "type = file needs a CSV record time_s,value[,rate]");
+  if (rc) return rc;
+  return resolve_data_file(s, err, "motion", p->motion_file, sizeof p->motion_file,
+                           "time_s,value[,rate] (SI)");
+}
+
 static int resolve(ae_scenario *s, ae_error *err) {
   alt_values alt;
   int rc = apply_defaults_and_entries(s, &alt, err);
   if (rc) return rc;
+  if ((rc = resolve_motion_dof(s, &alt, err))) return rc;
   s->p.speed_unit = 1.0;
   if (section_given(s, "typical_section")) {
     if ((rc = resolve_typical_section(s, err))) return rc;
@@ -1318,7 +1418,9 @@ static int resolve(ae_scenario *s, ae_error *err) {
   }
   build_matrices(&s->p);
   if ((rc = resolve_polar(s, err))) return rc;
-  if ((rc = resolve_aero_keys(s, err)) || (rc = resolve_gust(s, err))) return rc;
+  if ((rc = resolve_aero_keys(s, err)) || (rc = resolve_gust(s, err)) ||
+      (rc = resolve_motion(s, err)))
+    return rc;
   if ((rc = require(s, err, "run", "t_end", "the simulated time (s)"))) return rc;
   if (!given(s, "run", "output_interval")) s->p.output_interval = s->p.t_end / 2000.0;
   if (!given(s, "output", "path")) snprintf(s->p.output_path, sizeof s->p.output_path, "%s.h5", s->name);
@@ -1330,9 +1432,9 @@ int ae_scenario_check(const ae_scenario *s, ae_error *err) {
   const ae_params *p = &s->p;
   if (!(p->m > 0)) return key_error(s, err, "structure", "m", "mass must be > 0 kg/m");
   if (!(p->J > 0)) return key_error(s, err, "structure", "J", "inertia must be > 0 kg*m^2/m");
-  if (!p->moving_dofs)
+  if (!p->moving_dofs && p->motion_target == AE_MOTION_NONE)
     return key_error(s, err, "structure", "dofs", "no dof moves: list at least one of heave, "
-                     "pitch, sway");
+                     "pitch, sway (or prescribe a motion)");
   if (!(p->chord > 0)) return key_error(s, err, "geometry", "chord", "chord must be > 0 m");
   if (p->k_x < 0 || p->k_theta < 0 || p->k_y < 0)
     return key_error(s, err, "structure", p->k_x < 0 ? "k_x" : p->k_theta < 0 ? "k_theta" : "k_y",

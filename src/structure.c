@@ -28,7 +28,9 @@ void ae_structure_init(ae_structure *s, const ae_params *p) {
     s->index[k] = -1;
     /* Heave and pitch are always in the table (the classical 2-dof layout, whichever
      * moves); sway only when it moves. */
-    if (k != AE_DOF_SWAY || ae_params_dof_moving(p, (ae_dof_kind)k)) kinds[n++] = k;
+    if (k != AE_DOF_SWAY || ae_params_dof_moving(p, (ae_dof_kind)k) ||
+        p->motion_target == AE_MOTION_SWAY)
+      kinds[n++] = k;
   }
   s->n = (size_t)n;
   for (int i = 0; i < n; i++) {

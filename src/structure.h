@@ -22,7 +22,7 @@ typedef struct ae_structure {
   int diagonal;               /* C and K diagonal (the per-dof keys): the fast path */
 } ae_structure;
 
-/* The table: heave and pitch always (moving or locked), sway when it moves. */
+/* The table: heave and pitch always (moving or locked), sway when it moves or is driven. */
 void ae_structure_init(ae_structure *s, const ae_params *p);
 
 /* Kinetic ½ q̇ᵀ M q̇ plus the potential of every spring, J/m. */

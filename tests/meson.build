@@ -19,6 +19,7 @@ unit_tests = {
   'gust' : 'test_gust.c',
   'structure' : 'test_structure.c',
   'polar_io' : 'test_polar_io.c',
+  'motion' : 'test_motion.c',
 }
 # White-box: they link the static aesim_core and may include its internal headers (src/).
 internal_inc = include_directories('../src')

@@ -32,6 +32,15 @@ typedef enum ae_dof_kind { AE_DOF_HEAVE = 0, AE_DOF_PITCH = 1, AE_DOF_SWAY = 2 }
 #define AE_MAX_DOFS 3
 /* Bit of a dof kind in ae_params.moving_dofs. */
 #define AE_DOF_BIT(kind) (1u << (kind))
+/* [motion]: what is prescribed, and how (motion.h, docs/models.md "Prescribed motion"). */
+typedef enum ae_motion_target {
+  AE_MOTION_NONE = 0,
+  AE_MOTION_HEAVE = 1,    /* the dof of kind AE_DOF_HEAVE = target − 1, and so on */
+  AE_MOTION_PITCH = 2,
+  AE_MOTION_SWAY = 3,
+  AE_MOTION_INCIDENCE = 4 /* the mean incidence alpha0 itself (the section does not move) */
+} ae_motion_target;
+typedef enum ae_motion_type { AE_MOTION_STEP = 0, AE_MOTION_HARMONIC = 1, AE_MOTION_FILE = 2 } ae_motion_type;
 /* [gust] type and turbulence spectrum (gust.h). */
 typedef enum ae_gust_type {
   AE_GUST_NONE = 0,
@@ -115,6 +124,13 @@ typedef struct ae_params {
   double moment_reference; /* polar's C_M reference point, fraction of chord from the LE */
   double lin_cl0, lin_cl_alpha, lin_cd0, lin_cd2, lin_cm0, lin_cm_alpha;
   double ps_A[4]; /* Parkinson–Smith A1, A3, A5, A7 */
+  /* [motion]: q(t) = mean + amplitude·(step at start_time | sin(ω (t − start) + phase)) or
+   * a CSV record; SI (m or rad); ω = 2π frequency_hz or reduced_frequency·U/b. */
+  ae_motion_target motion_target;
+  ae_motion_type motion_type;
+  double motion_mean, motion_amplitude, motion_frequency_hz, motion_reduced_frequency;
+  double motion_phase, motion_start_time;
+  char motion_file[1024];
   /* [initial] */
   double q0[AE_MAX_DOFS], qdot0[AE_MAX_DOFS]; /* per dof kind: x, θ, y and their rates */
   /* [solver] */
