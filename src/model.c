@@ -257,6 +257,7 @@ int ae_model_initial_state(const ae_model *m, double *y0, ae_error *err) {
     if (m->incidence) ms.alpha0 = m->p.alpha0 + before;
     else ms.q[m->presc] = before, ms.qdot[m->presc] = 0;
   }
+  if (m->p.aero_states_zero) return AE_OK; /* the flow starts impulsively: no history */
   ae_aero_in in;
   aero_input_ms(m, 0.0, y0, &ms, &in);
   m->aero->initial(m->aero_self, &in, y0 + m->aero0);

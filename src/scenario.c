@@ -63,6 +63,7 @@ static const char *const motion_target_choices[] = {"none", "heave", "pitch", "s
 static const char *const motion_type_choices[] = {"step", "harmonic", "file", NULL};
 /* Same order as ae_polar_format. */
 static const char *const format_choices[] = {"auto", "csv", "openfast", "xfoil", NULL};
+static const char *const aero_state_choices[] = {"steady", "zero", NULL};
 static const char *const extend_choices[] = {"refuse", "viterna", NULL};
 /* structure.dofs: names of ae_dof_kind in order; "both" is heave and pitch. */
 static const char *const dof_names[] = {"heave", "pitch", "sway", NULL};
@@ -130,7 +131,7 @@ static const key_def KEYS[] = {
      "sway damping ratio, c_y = 2*zeta_y*sqrt(k_y*m)", KF_NONNEG, NULL, 1},
     {"structure", "dofs", KK_DOFS, P(moving_dofs), "heave, pitch", "-",
      "moving degrees of freedom, a comma-separated list of heave, pitch, sway (both = heave, "
-     "pitch; none = a fixed section, with a [motion]); a locked dof stays at 0. Sway y is "
+     "pitch; none = a fixed section); a locked dof stays at 0. Sway y is "
      "the along-wind displacement, resisted by k_y, c_y and loaded by the drag; its mass is m",
      0, NULL, 0},
     MATRIX("structure", "mass_matrix", mass_matrix, "kg/m, kg*m/m, kg*m^2/m",
@@ -246,6 +247,10 @@ static const key_def KEYS[] = {
     NUM("initial", "xdot", qdot0[AE_DOF_HEAVE], "0", "m/s", 0, "initial heave velocity"),
     DEGK("initial", "thetadot_deg_s", qdot0[AE_DOF_PITCH], "0", "deg/s", 0, "initial pitch rate"),
     NUM("initial", "ydot", qdot0[AE_DOF_SWAY], "0", "m/s", 0, "initial sway velocity"),
+    CHOICE("initial", "aero_states", aero_states_zero, "steady", aero_state_choices,
+           "the aerodynamic model's states at t = 0: steady (the flow has long been established "
+           "for the initial state) or zero (the classical impulsively started flow: the "
+           "circulation builds up from nothing, C_L = 2 pi alpha phi(s))"),
     /* [solver] */
     CHOICE("solver", "method", method, "bdf", method_choices,
            "CVODE linear multistep method: bdf (stiff, Newton with dense Jacobian) or adams"),
@@ -1432,9 +1437,6 @@ int ae_scenario_check(const ae_scenario *s, ae_error *err) {
   const ae_params *p = &s->p;
   if (!(p->m > 0)) return key_error(s, err, "structure", "m", "mass must be > 0 kg/m");
   if (!(p->J > 0)) return key_error(s, err, "structure", "J", "inertia must be > 0 kg*m^2/m");
-  if (!p->moving_dofs && p->motion_target == AE_MOTION_NONE)
-    return key_error(s, err, "structure", "dofs", "no dof moves: list at least one of heave, "
-                     "pitch, sway (or prescribe a motion)");
   if (!(p->chord > 0)) return key_error(s, err, "geometry", "chord", "chord must be > 0 m");
   if (p->k_x < 0 || p->k_theta < 0 || p->k_y < 0)
     return key_error(s, err, "structure", p->k_x < 0 ? "k_x" : p->k_theta < 0 ? "k_theta" : "k_y",

@@ -116,6 +116,29 @@ static void test_wagner_step(void) {
  * airfoil: L = πρb²(Uθ̇ − b a θ̈) + 2πρUb C(k)[Uθ + b(½ − a)θ̇] (Theodorsen 1935, NACA
  * Report 496, in aesim's frame), with C(k) = 1 − Σ A_i ik/(b_i + ik), the frequency response
  * of the same two-term Wagner function (Jones). */
+/* The impulsively started flow ([initial] aero_states = zero) past a fixed airfoil at 2°:
+ * the same indicial response, without any motion. */
+static void test_impulsive_start(void) {
+  built b = build("[structure]\nm = 1\ndofs = none\n[geometry]\nchord = 2\n[flow]\nU = 10\n"
+                  "alpha0_deg = 2\n[aero]\nmodel = unsteady\n[polar]\nmodel = linear\n"
+                  "[initial]\naero_states = zero\n"
+                  "[solver]\nrtol = 1e-11\natol = 1e-13\n[run]\nt_end = 1.5\noutput_interval = 0.1\n",
+                  NULL, 0);
+  rec r = {.m = b.m, .ch = channel(b.m, "cl"), .state = -1};
+  CHECK(record(&b, &r) == 0, "impulsive start run");
+  const double sv[3] = {0, 1, 10}, want[3] = {0.5, 0.594165, 0.878637};
+  for (int k = 0; k < 3; k++) {
+    double got = NAN;
+    for (size_t i = 0; i < r.n; i++)
+      if (fabs(r.t[i] - sv[k] / 10.0) < 1e-9) got = r.v[i] / (2 * M_PI * 2 * DEG);
+    char what[128];
+    snprintf(what, sizeof what, "aero_states = zero: C_L/(2 pi alpha) at s = %g = Jones phi(s)", sv[k]);
+    CHECK_CLOSE(got, want[k], 0, 1e-4, what);
+  }
+  rec_free(&r);
+  unbuild(&b);
+}
+
 static void test_harmonic_pitch(void) {
   const double U = 10, b = 1, k = 0.2, omega = k * U / b, th0 = 0.5 * DEG, rho = 1.225;
   const double a = 2 * 0.35 - 1;
@@ -201,6 +224,7 @@ static void test_refusals(void) {
 
 int main(void) {
   test_wagner_step();
+  test_impulsive_start();
   test_harmonic_pitch();
   test_driven_heave_coupling();
   test_refusals();

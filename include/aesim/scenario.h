@@ -133,6 +133,7 @@ typedef struct ae_params {
   char motion_file[1024];
   /* [initial] */
   double q0[AE_MAX_DOFS], qdot0[AE_MAX_DOFS]; /* per dof kind: x, θ, y and their rates */
+  int aero_states_zero; /* [initial] aero_states = zero: the impulsively started flow */
   /* [solver] */
   ae_method method;
   double rtol, atol, max_step;
