@@ -103,6 +103,10 @@ static void fill_critical(const ae_params *p, ae_linear_report *r) {
     o->uncertainty = o->c.uncertainty / p->speed_unit;
     o->omega_ratio = 2 * M_PI * o->c.frequency_hz / w_theta;
     o->reduced_velocity = o->c.frequency_hz > 0 ? o->c.U / (o->c.frequency_hz * p->chord) : NAN;
+    o->reduced_frequency = o->c.U > 0 ? M_PI * o->c.frequency_hz * p->chord / o->c.U : NAN;
+    o->unsteady_matters = !strcmp(p->aero_model, "quasi_steady") && o->c.frequency_hz > 0 &&
+                          o->c.type != AE_CRIT_DIVERGENCE && o->c.type != AE_CRIT_POLAR_LIMIT &&
+                          o->reduced_frequency > 0.05 && r->numbers.K_L0 > 1.0;
   }
 }
 
@@ -162,8 +166,8 @@ int ae_linear_report_run(const ae_scenario *s, const double *speeds, size_t n_sp
   }
   if (!rc) {
     fill_modes(p, r);
-    fill_critical(p, r);
     compute_numbers(p, polar, strouhal, &r->numbers);
+    fill_critical(p, r);
     r->pk_flutter_speed_mps = r->pk_flutter_speed = r->pk_omega_ratio = NAN;
     /* p-k is thin-airfoil theory of a two-dof section: only for the analytic polar. */
     if (p->polar_model == AE_POLAR_LINEAR &&

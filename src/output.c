@@ -385,7 +385,7 @@ static int put_linear_numbers(ae_h5 *h, const ae_linear_report *r, ae_error *err
 
 /* The 1-D datasets of /linear and of /linear/critical (declared in ae_output_linear, whose
  * units depend on the scenario). */
-enum { LINEAR_SPEED_DATASETS = 3, LINEAR_CRITICAL_DATASETS = 9 };
+enum { LINEAR_SPEED_DATASETS = 3, LINEAR_CRITICAL_DATASETS = 10 };
 
 static void linear_speed_row(const void *src, size_t i, double *row) {
   const ae_linear_report *r = src;
@@ -396,7 +396,8 @@ static void linear_critical_row(const void *src, size_t i, double *row) {
   const ae_linear_report_critical *k = (const ae_linear_report_critical *)src + i;
   const ae_critical *c = &k->c;
   PUT_ROW(row, LINEAR_CRITICAL_DATASETS, k->speed, c->U, c->frequency_hz, c->phase_deg,
-               c->amplitude_ratio, c->heave_fraction, (double)c->mode, c->fold, k->uncertainty);
+               c->amplitude_ratio, c->heave_fraction, (double)c->mode, c->fold, k->uncertainty,
+               k->reduced_frequency);
 }
 
 /* Per dof of the model (dof table): /linear/equilibrium_NAME (N) and
@@ -468,6 +469,7 @@ int ae_output_linear(const char *path, const ae_scenario *s, const ae_linear_rep
       {{"mode", "-", "tracked mode index"}, STORE_I64},
       {{"fold", "-", "1: end of the equilibrium branch (imperfect divergence)"}, STORE_I64},
       {{"uncertainty", su, "half width of the final bracket in speed"}, STORE_F64},
+      {{"reduced_frequency", "-", "k = omega b/U of the critical mode, b the semichord"}, STORE_F64},
   };
   _Static_assert(COUNT(speeds) == LINEAR_SPEED_DATASETS, "linear_speed_row's values");
   _Static_assert(COUNT(critical) == LINEAR_CRITICAL_DATASETS, "linear_critical_row's values");

@@ -211,6 +211,22 @@ fi
   --set run.t_end=1 -o "$T/xf.h5" --json > "$T/xf.json" 2> "$T/stderr"
 [ $? -eq 0 ] && grep -q '"status":"ok"' "$T/xf.json" && ok "run: a scenario with an XFOIL polar file runs" || bad "run xfoil polar: $(cat "$T/stderr")"
 
+# aesim linear: the reduced frequency k = omega b/U = pi f c/U at each critical speed, and the
+# note that a quasi-steady airfoil model flutters at a k where the wake's lag matters.
+"$AESIM" linear "$SRC/scenarios/naca0012_below_flutter.ini" --speeds 1:30:59 --json -o "$T/lk.h5" > "$T/lk.json" 2>/dev/null
+"$AESIM" linear "$SRC/scenarios/lee1997_airfoil.ini" --speeds 2:8:61 --json -o "$T/lk2.h5" > "$T/lk2.json" 2>/dev/null
+if /usr/bin/python3 - "$T/lk.json" "$T/lk2.json" <<'PY'
+import json, math, sys
+d = json.load(open(sys.argv[1])); c = [x for x in d["critical"] if x["type"] == "flutter"][0]
+k = math.pi * c["frequency_hz"] * 0.3 / c["speed"]   # chord 0.3 m
+assert abs(c["reduced_frequency"] - k) <= 1e-12 * k, (c["reduced_frequency"], k)
+assert c["unsteady_matters"] is True
+e = json.load(open(sys.argv[2]))
+assert all(x["unsteady_matters"] is False for x in e["critical"])   # already unsteady
+PY
+then ok "linear: reduced frequency pi f c/U at flutter, and the quasi-steady note only where it applies"
+else bad "linear reduced frequency / note"; fi
+
 # docs/scenario.md documents every key exactly as the program's table says.
 "$AESIM" keys --markdown > "$T/keys.md"
 missing=$(grep -vxFf "$SRC/docs/scenario.md" "$T/keys.md")

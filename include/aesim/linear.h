@@ -144,6 +144,13 @@ typedef struct ae_linear_report_critical {
   double uncertainty;      /* c.uncertainty in the scenario's speed units */
   double omega_ratio;      /* ω/ω_θ = 2π f/√(k_θ/J) */
   double reduced_velocity; /* U/(f B); NaN when f = 0 */
+  double reduced_frequency; /* k = ω b / U (b the semichord); NaN at U = 0 */
+  /* 1 when the model is quasi-steady and k > 0.05 at a flutter-type crossing of a section
+   * with a lifting polar: the wake's lag (Theodorsen's C(k)) is not negligible there and the
+   * unsteady model should be used for that speed (Bisplinghoff, Ashley & Halfman 1955 §5-6;
+   * the 0.05 bound is the usual limit of quasi-steady aerodynamics, Leishman, Principles of
+   * Helicopter Aerodynamics, 2nd ed. 2006, §8.1). */
+  int unsteady_matters;
 } ae_linear_report_critical;
 
 typedef struct ae_linear_report {

@@ -131,8 +131,12 @@ static void print_critical(const ae_scenario *s, const ae_linear_report *r) {
   for (size_t k = 0; k < K; k++) {
     const ae_linear_report_critical *rc = &r->critical[k];
     if (rc->c.frequency_hz > 0)
-      printf("  reduced velocity at %s: U/(f B) = %.5g\n", ae_critical_type_name(rc->c.type),
-             rc->reduced_velocity);
+      printf("  reduced velocity at %s: U/(f B) = %.5g, reduced frequency k = omega b/U = %.4g\n",
+             ae_critical_type_name(rc->c.type), rc->reduced_velocity, rc->reduced_frequency);
+    if (rc->unsteady_matters)
+      printf("  note: k = %.3g > 0.05 at this %s speed: the quasi-steady model neglects the "
+             "wake's lag there; check it with [aero] model = unsteady\n", rc->reduced_frequency,
+             ae_critical_type_name(rc->c.type));
   }
   if (d->lockin_x > 0 || d->lockin_theta > 0) {
     printf("  vortex lock-in speeds f B/St:");
@@ -166,6 +170,8 @@ static void print_json(const ae_scenario *s, const ae_linear_report *r, const ch
     json_bool(&w, "destabilising", c->direction > 0);
     json_bool(&w, "fold", c->fold);
     json_number(&w, "uncertainty", rc->uncertainty);
+    json_number(&w, "reduced_frequency", rc->reduced_frequency);
+    json_bool(&w, "unsteady_matters", rc->unsteady_matters);
     json_end_object(&w);
   }
   json_end_array(&w);
