@@ -47,10 +47,16 @@ typedef struct us {
   double Aw[AE_LIST_MAX], bw[AE_LIST_MAX], Ak[AE_LIST_MAX], bk[AE_LIST_MAX];
   double phi0, psi0; /* φ(0) = 1 − ΣA_i, ψ(0) = 1 − ΣC_j: the instantaneous parts */
   char names[2 * AE_LIST_MAX][16];
+  /* theory = classical: the linear aerodynamics of the textbooks — free-stream speed U in
+   * every term, lift normal to the free stream, no drag, and linear coefficients from the
+   * polar's attached-flow lift line (ae_polar_summarize) and its C_M slope there. */
+  int classical;
+  double cla, a0lin, cm0, cma; /* C_L = cla (α_e − a0lin), C_M,ref = cm0 + cma (α_e − a0lin) */
 } us;
 
 /* The model's own [aero] keys, in the order of ae_aero_setup.keys. */
-enum { K_WAGNER_A, K_WAGNER_B, K_KUSSNER_A, K_KUSSNER_B, NKEYS };
+enum { K_WAGNER_A, K_WAGNER_B, K_KUSSNER_A, K_KUSSNER_B, K_THEORY, NKEYS };
+static const char *const THEORY_CHOICES[] = {"exact", "classical", NULL};
 static const ae_key_spec KEYS[NKEYS] = {
     {"wagner_A", AE_KEY_LIST, "0.165, 0.335", "-",
      "Wagner function phi(s) = 1 - sum A_i exp(-b_i s), s = U t/b (b the semichord): the A_i "
@@ -62,6 +68,11 @@ static const ae_key_spec KEYS[NKEYS] = {
      "front reaches the leading edge: the A_j (default Sears-Sparks)", 0, NULL},
     {"kussner_b", AE_KEY_LIST, "0.13, 1.0", "-", "the Kussner exponents b_j > 0, one per A_j",
      AE_KEY_POS, NULL},
+    {"theory", AE_KEY_CHOICE, "exact", "-",
+     "exact (the polar at alpha_e, lift normal to the local inflow, drag, the local speed) or "
+     "classical (the textbooks' linear theory: free-stream U, lift normal to it, no drag, the "
+     "polar's attached lift line; reproduces the published linear-aerodynamics benchmarks)",
+     0, THEORY_CHOICES},
 };
 
 /* One exponent per coefficient, for each indicial function (the scenario layer has checked
@@ -108,6 +119,25 @@ static int us_create(const ae_aero_setup *setup, void **self, ae_error *err) {
   for (size_t i = 0; i < u->nw + u->nk; i++)
     snprintf(u->names[i], sizeof u->names[i], i < u->nw ? "wagner_%zu" : "kussner_%zu",
              i < u->nw ? i + 1 : i - u->nw + 1);
+  u->classical = k[K_THEORY].integer == 1;
+  if (u->classical) {
+    ae_polar_summary s;
+    ae_coeffs c;
+    int rc2 = ae_polar_summarize(u->polar, &s, err);
+    if (!rc2 && !isfinite(s.cl_alpha))
+      rc2 = ae_error_set(err, AE_ERR_INPUT, NULL, 0, "aero.theory",
+                         "theory = classical needs a lift line: the polar has no zero-lift "
+                         "angle within +-20 deg");
+    if (!rc2) rc2 = ae_polar_eval(u->polar, s.alpha0_lin_deg * M_PI / 180, &c, err);
+    if (rc2) {
+      free(u);
+      return rc2;
+    }
+    u->cla = s.cl_alpha;
+    u->a0lin = s.alpha0_lin_deg * M_PI / 180;
+    u->cm0 = c.cm;
+    u->cma = c.dcm;
+  }
   *self = u;
   return AE_OK;
 }
@@ -149,7 +179,7 @@ typedef struct kin {
 } kin;
 
 static int us_kinematics(const us *u, const ae_aero_in *in, kin *k, ae_error *err) {
-  k->V = in->U + in->u_g - in->ydot;
+  k->V = u->classical ? in->U : in->U + in->u_g - in->ydot;
   if (k->V < 0)
     return ae_error_set(err, AE_ERR_RANGE, NULL, 0, NULL,
                         "along-wind speed U + u_g - ydot = %g m/s < 0 at t = %g s: the unsteady "
@@ -209,7 +239,13 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   if (rc) return rc;
   double alpha_e = us_lags(u, &k, in->z, zdot);
   ae_coeffs c;
-  if ((rc = ae_polar_eval(u->polar, alpha_e, &c, err))) return rc;
+  if (u->classical) { /* linear coefficients: no stall, no drag */
+    memset(&c, 0, sizeof c);
+    c.cl = u->cla * (alpha_e - u->a0lin);
+    c.cm = u->cm0 + u->cma * (alpha_e - u->a0lin);
+  } else if ((rc = ae_polar_eval(u->polar, alpha_e, &c, err))) {
+    return rc;
+  }
   double alpha = in->alpha0 + in->theta - k.psi; /* chord to the kinematic inflow */
   double cm_ea = ae_moment_to_elastic_axis(p, alpha, &c);
   double qS = 0.5 * p->rho * k.V * k.V * p->area;
@@ -217,7 +253,13 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   memset(out, 0, sizeof *out);
   /* Sway: the circulatory lift tilted by ψ and the drag; thin-airfoil theory has no
    * apparent mass for chordwise motion. */
-  ae_lift_drag_loads(qS, c.cl, c.cd, k.psi, &out->F[AE_DOF_HEAVE], &out->F[AE_DOF_SWAY]);
+  if (u->classical) {
+    /* Lift normal to the free stream; the moment arm of the lift only (C_N = C_L). */
+    out->F[AE_DOF_HEAVE] = qS * c.cl;
+    cm_ea = c.cm + (p->elastic_axis - p->moment_reference) * c.cl;
+  } else {
+    ae_lift_drag_loads(qS, c.cl, c.cd, k.psi, &out->F[AE_DOF_HEAVE], &out->F[AE_DOF_SWAY]);
+  }
   out->F[AE_DOF_HEAVE] += pr * k.V * in->thetadot;
   out->F[AE_DOF_PITCH] = qS * p->chord * cm_ea - pr * k.V * b * (0.5 - u->a) * in->thetadot;
   us_apparent_mass(u, out->Ma);

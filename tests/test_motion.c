@@ -170,6 +170,39 @@ static void test_harmonic_pitch(void) {
 /* A driven heave x = A sin ωt on a section whose pitch is free and coupled only by the static
  * unbalance (no air): J θ̈ + c θ̇ + k θ = m x_cg ẍ, steady amplitude
  * m x_cg A ω² / |k − J ω² + i c ω|. */
+/* theory = classical is the linear theory exactly: a 10° harmonic pitch gives Theodorsen's
+ * lift (same Wagner C(k)) and twice the lift of a 5° one to round-off; the exact theory's
+ * nonlinearity (local speed, lift normal to the local inflow, drag) shows at 10°. */
+static double complex pitch_lift(const char *theory, double amp_deg) {
+  char text[1024];
+  snprintf(text, sizeof text,
+           "[structure]\nm = 1\ndofs = none\n[geometry]\nchord = 2\nelastic_axis = 0.35\n"
+           "[flow]\nU = 10\n[aero]\nmodel = unsteady\ntheory = %s\n[polar]\nmodel = linear\n"
+           "cd0 = 0.01\n[motion]\ntarget = pitch\ntype = harmonic\namplitude_deg = %g\n"
+           "reduced_frequency = 0.2\n[solver]\nrtol = 1e-10\natol = 1e-14\n[run]\nt_end = 80\n"
+           "output_interval = 0.005\n", theory, amp_deg);
+  built s = build(text, NULL, 0);
+  rec r = {.m = s.m, .ch = channel(s.m, "F_x"), .state = -1};
+  double complex h = record(&s, &r) == 0 ? first_harmonic(&r, 2.0, 6) : NAN;
+  rec_free(&r);
+  unbuild(&s);
+  return h;
+}
+
+static void test_classical_theory(void) {
+  double complex c5 = pitch_lift("classical", 5), c10 = pitch_lift("classical", 10);
+  double complex e5 = pitch_lift("exact", 5), e10 = pitch_lift("exact", 10);
+  CHECK_CLOSE(cabs(c10 / c5), 2, 0, 1e-9, "classical: lift exactly linear in the amplitude (10 deg / 5 deg)");
+  double dev = fabs(cabs(e10 / e5) - 2) / 2;
+  printf("info exact theory at 10 deg: first-harmonic lift ratio 10/5 deg departs from 2 by %.3g\n", dev);
+  CHECK(dev > 1e-6, "exact theory: its nonlinearity is visible at 10 deg (ratio differs from 2)");
+  const double U = 10, b = 1, k = 0.2, omega = 2, rho = 1.225, a = -0.3, th0 = 10 * DEG;
+  double complex ik = I * k, C = 1 - 0.165 * ik / (0.0455 + ik) - 0.335 * ik / (0.3 + ik);
+  double complex L = M_PI * rho * b * b * (U * I * omega * th0 + b * a * omega * omega * th0) +
+                     2 * M_PI * rho * U * b * C * (U * th0 + b * (0.5 - a) * I * omega * th0);
+  CHECK_CLOSE(cabs(c10), cabs(L), 0.005, 0, "classical, 10 deg pitch: lift magnitude = Theodorsen/Jones (0.5 %)");
+}
+
 static void test_driven_heave_coupling(void) {
   const double m = 2, J = 0.05, xcg = 0.02, kt = 20, zeta = 0.05, A = 0.01, f = 1.5;
   char text[1024];
@@ -226,6 +259,7 @@ int main(void) {
   test_wagner_step();
   test_impulsive_start();
   test_harmonic_pitch();
+  test_classical_theory();
   test_driven_heave_coupling();
   test_refusals();
   return check_done();
