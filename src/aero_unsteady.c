@@ -52,11 +52,17 @@ typedef struct us {
    * polar's attached-flow lift line (ae_polar_summarize) and its C_M slope there. */
   int classical;
   double cla, a0lin, cm0, cma; /* C_L = cla (α_e − a0lin), C_M,ref = cm0 + cma (α_e − a0lin) */
+  /* model = oye: one more state, the dynamic separation point f (docs/models.md). */
+  int oye;
+  double tf;               /* its time constant in semichord times b/V */
+  ae_polar_summary lift;   /* the polar's lift line and f(α) */
 } us;
 
 /* The model's own [aero] keys, in the order of ae_aero_setup.keys. */
 enum { K_WAGNER_A, K_WAGNER_B, K_KUSSNER_A, K_KUSSNER_B, K_THEORY, NKEYS };
 static const char *const THEORY_CHOICES[] = {"exact", "classical", NULL};
+/* model = oye: the Wagner/Küssner keys, then its own. */
+enum { K_OYE_TF = 4, NKEYS_OYE };
 static const ae_key_spec KEYS[NKEYS] = {
     {"wagner_A", AE_KEY_LIST, "0.165, 0.335", "-",
      "Wagner function phi(s) = 1 - sum A_i exp(-b_i s), s = U t/b (b the semichord): the A_i "
@@ -100,7 +106,7 @@ static double copy_terms(const ae_list *A, const ae_list *b, double *Ad, double 
   return 1.0 - sum;
 }
 
-static int us_create(const ae_aero_setup *setup, void **self, ae_error *err) {
+static int us_create_model(const ae_aero_setup *setup, int oye, void **self, ae_error *err) {
   const ae_params *p = setup->p;
   const ae_key_value *k = setup->keys;
   int rc = us_check_keys(p, k, err);
@@ -119,7 +125,20 @@ static int us_create(const ae_aero_setup *setup, void **self, ae_error *err) {
   for (size_t i = 0; i < u->nw + u->nk; i++)
     snprintf(u->names[i], sizeof u->names[i], i < u->nw ? "wagner_%zu" : "kussner_%zu",
              i < u->nw ? i + 1 : i - u->nw + 1);
-  u->classical = k[K_THEORY].integer == 1;
+  u->classical = !oye && k[K_THEORY].integer == 1;
+  u->oye = oye;
+  if (oye) {
+    u->tf = k[K_OYE_TF].num;
+    int rc2 = ae_polar_summarize(u->polar, &u->lift, err);
+    if (!rc2 && !isfinite(u->lift.cl_alpha))
+      rc2 = ae_error_set(err, AE_ERR_INPUT, NULL, 0, "aero.model",
+                         "model = oye needs a lift line: the polar has no zero-lift angle "
+                         "within +-20 deg");
+    if (rc2) {
+      free(u);
+      return rc2;
+    }
+  }
   if (u->classical) {
     ae_polar_summary s;
     ae_coeffs c;
@@ -142,25 +161,33 @@ static int us_create(const ae_aero_setup *setup, void **self, ae_error *err) {
   return AE_OK;
 }
 
+static int us_create(const ae_aero_setup *setup, void **self, ae_error *err) {
+  return us_create_model(setup, 0, self, err);
+}
+static int oye_create(const ae_aero_setup *setup, void **self, ae_error *err) {
+  return us_create_model(setup, 1, self, err);
+}
+
 static void us_destroy(void *self) { free(self); }
+/* States: Wagner z_i, Küssner g_j, then (oye) the dynamic separation point f. */
 static size_t us_nstates(const void *self) {
   const us *u = self;
-  return u->nw + u->nk;
+  return u->nw + u->nk + (size_t)u->oye;
 }
 static const char *us_state_name(const void *self, size_t i) {
   const us *u = self;
+  if (u->oye && i == u->nw + u->nk) return "f_dynamic";
   return i < u->nw + u->nk ? u->names[i] : "";
 }
-/* z_i, g_j are angles (their steady values are α/β_i): rad. */
+/* z_i, g_j are angles (their steady values are α/β_i): rad; f is a chord fraction. */
 static const char *us_state_units(const void *self, size_t i) {
-  (void)self;
-  (void)i;
-  return "rad";
+  const us *u = self;
+  return u->oye && i == u->nw + u->nk ? "-" : "rad";
 }
 /* The Küssner states are driven by the gust alone: not part of the linearisation. */
 static int us_state_active(const void *self, size_t i) {
   const us *u = self;
-  return i < u->nw;
+  return i < u->nw || (u->oye && i == u->nw + u->nk);
 }
 /* Küssner's function is measured from the gust front's arrival at the leading edge. */
 static double us_gust_station(const void *self) {
@@ -203,6 +230,10 @@ static void us_initial(const void *self, const ae_aero_in *in, double *z0) {
   if (us_kinematics(u, in, &k, NULL)) memset(&k, 0, sizeof k);
   for (size_t i = 0; i < u->nw; i++) z0[i] = k.a34 / u->bw[i];
   for (size_t j = 0; j < u->nk; j++) z0[u->nw + j] = k.ag / u->bk[j];
+  if (u->oye) { /* steady: f at the steady effective angle, which is α_3/4 + α_g */
+    double f = ae_polar_separation(u->polar, &u->lift, k.a34 + k.ag);
+    z0[u->nw + u->nk] = isfinite(f) ? f : 1.0;
+  }
 }
 
 /* α_e from the states, and the states' derivatives. */
@@ -246,6 +277,26 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   } else if ((rc = ae_polar_eval(u->polar, alpha_e, &c, err))) {
     return rc;
   }
+  if (u->oye) {
+    /* Øye's separation lag on the Wagner-lagged angle (Øye 1991; Hansen, Gaunaa & Madsen,
+     * Risø-R-1354, 2004, sec. 2-3): τ df/dt = f_st(α_e) − f with τ = tf·b/V, and the lift of
+     * Kirchhoff flow at the lagged separation point, C_L = C_L,st + (f − f_st)(C_L,inv −
+     * C_L,fs), C_L,inv = C_Lα (α_e − α0,lin) the attached lift, C_L,fs the fully separated
+     * lift (C_L,st − f_st C_L,inv)/(1 − f_st) (C_L,st/2 where the table is attached, f_st =
+     * 1). Written as a correction to the static lift, it gives the table exactly in steady
+     * flow at every angle, also where the table lies above the lift line (f clipped to 1). */
+    size_t is = u->nw + u->nk;
+    double f_st = ae_polar_separation(u->polar, &u->lift, alpha_e);
+    if (!isfinite(f_st))
+      return ae_error_set(err, AE_ERR_RANGE, NULL, 0, NULL,
+                          "Oye model: no separation point at alpha_e = %g deg (t = %g s)",
+                          alpha_e * 180 / M_PI, in->t);
+    double c_inv = u->lift.cl_alpha * (alpha_e - u->lift.alpha0_lin_deg * M_PI / 180);
+    double c_fs = f_st < 1 ? (c.cl - f_st * c_inv) / (1 - f_st) : 0.5 * c.cl;
+    double f = in->z[is];
+    c.cl += (f - f_st) * (c_inv - c_fs);
+    zdot[is] = k.rate * (f_st - f) / u->tf;
+  }
   double alpha = in->alpha0 + in->theta - k.psi; /* chord to the kinematic inflow */
   double cm_ea = ae_moment_to_elastic_axis(p, alpha, &c);
   double qS = 0.5 * p->rho * k.V * k.V * p->area;
@@ -267,6 +318,38 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
   return AE_OK;
 }
 
+
+/* model = oye: its extra output, the static separation point at α_e. */
+static const ae_channel OYE_CHANNELS[] = {
+    {"f_static", "-", "separation point f the static polar implies at alpha_eff"}};
+static size_t oye_nchannels(const void *self) { (void)self; return 1; }
+static const ae_channel *oye_channel(const void *self, size_t i) {
+  (void)self;
+  return &OYE_CHANNELS[i];
+}
+static void oye_channel_values(const void *self, const ae_aero_in *in, const ae_aero_out *out,
+                               double *v) {
+  const us *u = self;
+  (void)in;
+  v[0] = ae_polar_separation(u->polar, &u->lift, out->alpha_eff);
+}
+
+/* model = oye: the same Wagner/Küssner keys and states, and the separation lag. */
+static const ae_key_spec OYE_KEYS[NKEYS_OYE] = {
+    [K_WAGNER_A] = {"wagner_A", AE_KEY_LIST, "0.165, 0.335", "-",
+                    "as for model = unsteady: the Wagner coefficients A_i", 0, NULL},
+    [K_WAGNER_B] = {"wagner_b", AE_KEY_LIST, "0.0455, 0.3", "-", "the Wagner exponents b_i",
+                    AE_KEY_POS, NULL},
+    [K_KUSSNER_A] = {"kussner_A", AE_KEY_LIST, "0.5, 0.5", "-", "the Kussner coefficients A_j",
+                     0, NULL},
+    [K_KUSSNER_B] = {"kussner_b", AE_KEY_LIST, "0.13, 1.0", "-", "the Kussner exponents b_j",
+                     AE_KEY_POS, NULL},
+    [K_OYE_TF] = {"oye_tf", AE_KEY_NUM, "3", "-",
+                  "time constant of the separation lag in semichord times b/V (the "
+                  "Beddoes-Leishman T_f; Oye 1991 used about 4 chords, 8 semichords)",
+                  AE_KEY_POS, NULL},
+};
+
 const ae_aero_model ae_aero_unsteady = {
     .name = "unsteady",
     .summary = "Wagner/Kussner indicial states with apparent mass (docs/models.md)",
@@ -275,6 +358,27 @@ const ae_aero_model ae_aero_unsteady = {
     .check_keys = us_check_keys,
     .apparent_mass = 1,
     .create = us_create,
+    .destroy = us_destroy,
+    .nstates = us_nstates,
+    .state_name = us_state_name,
+    .state_units = us_state_units,
+    .initial = us_initial,
+    .eval = us_eval,
+    .state_active = us_state_active,
+    .gust_station = us_gust_station,
+};
+
+const ae_aero_model ae_aero_oye = {
+    .name = "oye",
+    .summary = "the unsteady model plus Oye's dynamic-stall separation lag (docs/models.md)",
+    .keys = OYE_KEYS,
+    .nkeys = NKEYS_OYE,
+    .check_keys = us_check_keys,
+    .apparent_mass = 1,
+    .create = oye_create,
+    .nchannels = oye_nchannels,
+    .channel = oye_channel,
+    .channel_values = oye_channel_values,
     .destroy = us_destroy,
     .nstates = us_nstates,
     .state_name = us_state_name,

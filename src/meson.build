@@ -32,6 +32,7 @@ aesim_deps = [m_dep, thread_dep, sundials_dep, lapacke_dep, blas_dep, hdf5_dep]
 aero_models = [
   ['quasi_steady', 'aero_quasi_steady.c'],
   ['unsteady', 'aero_unsteady.c'],
+  ['oye', 'aero_unsteady.c'], # the unsteady model plus a separation lag: same file
 ]
 aero_registry_template = files('aero_registry.c.in')
 
@@ -39,8 +40,12 @@ aero_registry_template = files('aero_registry.c.in')
 aero_model_sources = []
 aero_externs = []
 aero_entries = []
+aero_model_files = []
 foreach am : aero_models
-  aero_model_sources += files(am[1])
+  if am[1] not in aero_model_files
+    aero_model_files += am[1]
+    aero_model_sources += files(am[1])
+  endif
   aero_externs += 'extern const ae_aero_model ae_aero_' + am[0] + ';'
   aero_entries += '    &ae_aero_' + am[0] + ','
 endforeach

@@ -20,6 +20,7 @@ unit_tests = {
   'structure' : 'test_structure.c',
   'polar_io' : 'test_polar_io.c',
   'motion' : 'test_motion.c',
+  'dynamic_stall' : 'test_dynamic_stall.c',
 }
 # White-box: they link the static aesim_core and may include its internal headers (src/).
 internal_inc = include_directories('../src')

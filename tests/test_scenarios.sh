@@ -54,6 +54,8 @@ check langenuen_bridge_deck decaying "-0.01 < d['growth_rate'] < 0"
 # the drag's static deflection rho U^2 B C_D/(2 k_y) = 1.2 to 1.5 m (C_D 0.125 to 0.15).
 check langenuen_deck_3dof decaying "-0.0066 < d['growth_rate'] < -0.0059 and 1.1 < d['final_state']['y'] < 1.5"
 check sharp_edged_gust_fixed_airfoil undetermined
+# Stall flutter needs the separation lag: Oye's model settles on a 3 to 5 deg cycle.
+check naca0012_stall_flutter limit_cycle "3 < d['amplitude']['theta_deg'] < 5"
 
 # The galloping limit cycle against Krylov–Bogoliubov averaging (Parkinson & Smith 1964):
 # with ydot = a w sin(phi), the mean power of the Parkinson–Smith force balances the
