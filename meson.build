@@ -43,5 +43,26 @@ hdf5_dep = dependency('hdf5-serial')
 
 inc = include_directories('include')
 subdir('src')
+
+# Installed besides the program and the library (src/meson.build): a pkg-config file, the
+# plotting tool with its Python package, the shipped scenarios and polars, the docs, a bash
+# completion. `meson install --destdir DIR` is tested (tests/test_install.sh).
+pkg = import('pkgconfig')
+pkg.generate(libaesim, name : 'aesim', filebase : 'aesim',
+  description : 'time-domain nonlinear aeroelastic simulation of a section in a flow',
+  requires_private : ['hdf5-serial', 'lapacke', 'openblas'])
+share = get_option('datadir') / 'aesim'
+install_subdir('scenarios', install_dir : share)
+install_subdir('tools/aesim_plot', install_dir : share / 'tools',
+  exclude_directories : ['__pycache__'])
+install_data('tools/aesim-plot', install_dir : share / 'tools', install_mode : 'rwxr-xr-x')
+install_symlink('aesim-plot', install_dir : get_option('bindir'),
+  pointing_to : '..' / share / 'tools' / 'aesim-plot')
+install_subdir('docs', install_dir : get_option('datadir') / 'doc' / 'aesim', strip_directory : true)
+install_data('README.md', 'LICENSE', 'CITATION.cff',
+  install_dir : get_option('datadir') / 'doc' / 'aesim')
+install_data('tools/completion/aesim.bash', rename : 'aesim',
+  install_dir : get_option('datadir') / 'bash-completion' / 'completions')
+
 subdir('tests')
 subdir('bench')

@@ -38,6 +38,9 @@ test('cli', bash, args : [files('test_cli.sh'), aesim_exe, meson.project_source_
 test('cli_events', bash, args : [files('test_cli_events.sh'), aesim_exe,
   meson.project_source_root()], env : test_env, timeout : 120)
 
+test('install', bash, args : [files('test_install.sh'), meson.project_build_root(),
+  meson.project_source_root()], env : test_env, timeout : 120, is_parallel : false)
+
 # tools/aesim-plot on files aesim writes here (skipped, exit 77, without /usr/bin/python3's
 # h5py, numpy and matplotlib).
 test('plot', bash, args : [files('test_plot.sh'), aesim_exe, meson.project_source_root()],

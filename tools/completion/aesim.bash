@@ -1,0 +1,34 @@
+# bash completion for aesim (installed to share/bash-completion/completions/aesim).
+_aesim() {
+  local cur prev cmd
+  cur=${COMP_WORDS[COMP_CWORD]}
+  prev=${COMP_WORDS[COMP_CWORD-1]}
+  cmd=${COMP_WORDS[1]}
+  if [ "$COMP_CWORD" -eq 1 ]; then
+    COMPREPLY=($(compgen -W "run linear compare sweep keys polar --help --version" -- "$cur"))
+    return
+  fi
+  case "$prev" in
+    -o|--output) COMPREPLY=($(compgen -f -X '!*.h5' -- "$cur")); return ;;
+    --format) COMPREPLY=($(compgen -W "auto csv openfast xfoil" -- "$cur")); return ;;
+    --interpolation) COMPREPLY=($(compgen -W "linear pchip akima" -- "$cur")); return ;;
+    --set) COMPREPLY=($(compgen -W "$(aesim keys 2>/dev/null | awk '/^\[/{s=substr($1,2,length($1)-2)} /^  [a-zA-Z]/{print s"."$1"="}')" -- "$cur"))
+           compopt -o nospace 2>/dev/null; return ;;
+  esac
+  local opts="--help --json --set -o --output"
+  case "$cmd" in
+    linear) opts="$opts --speeds --strouhal" ;;
+    compare) opts="$opts --speeds --jobs" ;;
+    sweep) opts="$opts --param --continuation --both-directions --jobs --trajectories" ;;
+    keys) opts="--markdown" ;;
+    polar) opts="--format --table --reynolds --interpolation --json --help" ;;
+  esac
+  if [[ "$cur" == -* ]]; then
+    COMPREPLY=($(compgen -W "$opts" -- "$cur"))
+  elif [ "$cmd" = polar ]; then
+    COMPREPLY=($(compgen -f -- "$cur"))
+  else
+    COMPREPLY=($(compgen -f -X '!*.ini' -- "$cur") $(compgen -d -- "$cur"))
+  fi
+}
+complete -F _aesim aesim
