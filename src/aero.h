@@ -89,6 +89,20 @@ typedef struct ae_aero_model {
   const ae_channel *(*channel)(const void *self, size_t i);
   void (*channel_values)(const void *self, const ae_aero_in *in, const ae_aero_out *out,
                          double *values);
+  /* Optional (NULL: none): terms of the model's state derivatives that depend on the
+   * structure's accelerations, e.g. the wake oscillator's (A/D)·ẍ (Facchinetti, de Langre
+   * & Biolley 2004, eq. 7). eval cannot see q̈ (model.c solves for it from eval's loads),
+   * so model.c calls this after the structural solve with q̈ by ae_dof_kind (0 for a dof
+   * the model does not carry) and the zdot eval filled, to which it adds. The loads must
+   * not depend on these terms (they do not: eval's F is fixed before the solve), so the
+   * coupling stays explicit. */
+  void (*accel_terms)(const void *self, const ae_aero_in *in, const double qdd[AE_MAX_DOFS],
+                      double *zdot);
+  /* Optional (NULL: not a vortex-shedding model): at wind speed U, the shedding frequency
+   * St·U/D and the structure's frequency of the cross-flow dof the shedding may lock to,
+   * Hz. The event layer reads them for its lock_in verdict (ae_model_vortex_frequencies). */
+  void (*vortex_frequencies)(const void *self, double U, double *f_shedding,
+                             double *f_structure);
 } ae_aero_model;
 
 /* Registry (generated from src/meson.build's aero_models list): NULL-terminated. */
@@ -127,6 +141,16 @@ static inline void ae_aero_report(ae_aero_out *out, double alpha, double alpha_e
   out->cd = c->cd;
   out->cm = cm_ea;
 }
+
+/* The whole quasi-steady answer (aero_quasi_steady.c, docs/models.md) into *out: the
+ * polar's lift, drag and moment at the exact inflow angle of point A. The vortex-shedding
+ * models add their cross-flow load to it, which is how they combine with the drag. */
+int ae_quasi_steady_loads(const ae_params *p, const ae_polar *polar, const ae_aero_in *in,
+                          ae_aero_out *out, ae_error *err);
+
+/* The natural frequency of the heave (cross-flow) dof alone, sqrt(K_xx/M_xx), rad/s; 0 if
+ * heave does not move. */
+double ae_heave_omega(const ae_params *p);
 
 /* C_M about the elastic axis from the polar's C_M about its reference point, moved by the
  * normal force's arm: C_M,ea = C_M,ref + (e/c)(C_L cos α + C_D sin α), e the distance of

@@ -1,6 +1,7 @@
 /* aesim — pieces shared by the aerodynamic models: inflow at point A, lift/drag loads,
  * moment transfer. */
 #include <math.h>
+#include <string.h>
 
 #include "aero.h"
 
@@ -30,4 +31,27 @@ double ae_moment_to_elastic_axis(const ae_params *p, double alpha, const ae_coef
   double e_c = p->elastic_axis - p->moment_reference;
   double cn = c->cl * cos(alpha) + c->cd * sin(alpha);
   return c->cm + e_c * cn;
+}
+
+int ae_quasi_steady_loads(const ae_params *p, const ae_polar *polar, const ae_aero_in *in,
+                          ae_aero_out *out, ae_error *err) {
+  ae_inflow f;
+  ae_inflow_at_A(p, in, &f);
+  double alpha = p->alpha0 + in->theta - f.psi;
+  ae_coeffs c;
+  int rc = ae_polar_eval(polar, alpha, &c, err);
+  if (rc) return rc;
+  double cm_ea = ae_moment_to_elastic_axis(p, alpha, &c);
+  double qS = 0.5 * p->rho * p->area * f.Vr2;
+  memset(out, 0, sizeof *out);
+  ae_lift_drag_loads(qS, c.cl, c.cd, f.psi, &out->F[AE_DOF_HEAVE], &out->F[AE_DOF_SWAY]);
+  out->F[AE_DOF_PITCH] = qS * p->chord * cm_ea;
+  ae_aero_report(out, alpha, alpha, f.psi, sqrt(f.Vr2), &c, cm_ea);
+  return AE_OK;
+}
+
+double ae_heave_omega(const ae_params *p) {
+  double M = p->mass[AE_DOF_HEAVE][AE_DOF_HEAVE], K = p->stiffness[AE_DOF_HEAVE][AE_DOF_HEAVE];
+  if (!(p->moving_dofs & AE_DOF_BIT(AE_DOF_HEAVE)) || !(M > 0) || !(K > 0)) return 0;
+  return sqrt(K / M);
 }

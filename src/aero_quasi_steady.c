@@ -42,20 +42,7 @@ static int qs_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
                    ae_error *err) {
   (void)zdot;
   const qs *q = self;
-  const ae_params *p = q->p;
-  ae_inflow f;
-  ae_inflow_at_A(p, in, &f);
-  double alpha = p->alpha0 + in->theta - f.psi;
-  ae_coeffs c;
-  int rc = ae_polar_eval(q->polar, alpha, &c, err);
-  if (rc) return rc;
-  double cm_ea = ae_moment_to_elastic_axis(p, alpha, &c);
-  double qS = 0.5 * p->rho * p->area * f.Vr2;
-  memset(out, 0, sizeof *out);
-  ae_lift_drag_loads(qS, c.cl, c.cd, f.psi, &out->F[AE_DOF_HEAVE], &out->F[AE_DOF_SWAY]);
-  out->F[AE_DOF_PITCH] = qS * p->chord * cm_ea;
-  ae_aero_report(out, alpha, alpha, f.psi, sqrt(f.Vr2), &c, cm_ea);
-  return AE_OK;
+  return ae_quasi_steady_loads(q->p, q->polar, in, out, err);
 }
 
 const ae_aero_model ae_aero_quasi_steady = {

@@ -30,6 +30,9 @@ aesim_deps = [m_dep, thread_dep, sundials_dep, lapacke_dep, blas_dep, hdf5_dep]
 aero_models = [
   ['quasi_steady', 'aero_quasi_steady.c'],
   ['unsteady', 'aero_unsteady.c'],
+  ['wake_oscillator', 'aero_wake_oscillator.c'],
+  ['flaga', 'aero_flaga.c'],
+  ['vortex_harmonic', 'aero_vortex_harmonic.c'],
 ]
 aero_registry_template = files('aero_registry.c.in')
 

@@ -227,6 +227,11 @@ static int evaluate(const ae_model *m, double t, const double *y, double *zdot,
       for (size_t j = 0; j < st->n; j++) Mt[i][j] = st->M[i][j] + r->aero.Ma[kind[i]][kind[j]];
   if (ae_structure_solve(st, added ? (const double (*)[AE_MAX_DOFS])Mt : st->M, f, r->qdd))
     return ae_error_set(err, AE_ERR_NUMERIC, NULL, 0, NULL, "singular mass matrix at t = %g s", t);
+  if (m->aero->accel_terms) { /* acceleration-coupled aero states (aero.h) */
+    double qdd_kind[AE_MAX_DOFS] = {0};
+    for (size_t i = 0; i < st->n; i++) qdd_kind[kind[i]] = r->qdd[i];
+    m->aero->accel_terms(m->aero_self, &r->in, qdd_kind, zdot);
+  }
   for (size_t i = 0; i < st->n; i++) {
     double F = r->aero.F[kind[i]];
     if (added)
@@ -252,6 +257,13 @@ int ae_model_rhs(const ae_model *m, double t, const double *y, double *ydot, ae_
   ydot[w] = work;
   ydot[w + 1] = ae_structure_dissipation(st, y + st->n);
   return AE_OK;
+}
+
+int ae_model_vortex_frequencies(const ae_model *m, double *f_shedding, double *f_structure) {
+  *f_shedding = *f_structure = NAN;
+  if (!m->aero->vortex_frequencies) return 0;
+  m->aero->vortex_frequencies(m->aero_self, m->p.U, f_shedding, f_structure);
+  return 1;
 }
 
 size_t ae_model_noutputs(const ae_model *m) { return m->n_out; }

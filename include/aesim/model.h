@@ -119,6 +119,12 @@ AE_API const ae_channel *ae_model_output_channel(const ae_model *m, size_t i);
 AE_API int ae_model_outputs(const ae_model *m, double t, const double *y, double *out,
                             ae_error *err);
 
+/* A vortex-shedding aerodynamic model (docs/models.md, "Vortex-induced vibration") at the
+ * model's current wind speed: the shedding frequency St·U/D and the structure's frequency
+ * of the cross-flow dof, Hz. Returns 1, or 0 (both NaN) for a model without shedding. */
+AE_API int ae_model_vortex_frequencies(const ae_model *m, double *f_shedding,
+                                       double *f_structure);
+
 /* Mechanical energy: kinetic ½ q̇ᵀM_s q̇ plus the potential of every spring (J/m). */
 AE_API double ae_model_mechanical_energy(const ae_model *m, const double *y);
 
