@@ -26,7 +26,7 @@
 
 static const char *const VERDICT_NAMES[AE_VERDICT_COUNT] = {
     "undetermined", "decaying", "growing", "limit_cycle", "divergence", "irregular",
-    "limit_exceeded"};
+    "limit_exceeded", "lock_in"};
 
 const char *ae_verdict_name(ae_verdict v) {
   return (int)v >= 0 && v < AE_VERDICT_COUNT ? VERDICT_NAMES[v] : "unknown";
@@ -491,6 +491,43 @@ static int evaluate(ae_events *ev, double t) {
   }
 }
 
+/* Lock-in (seed 002 §5; de Langre 2006, J. Fluids Struct. 22:783: "a frequency deviates
+ * from its expected value while being close to another frequency of the system"): a limit
+ * cycle of the cross-flow dof of a vortex-shedding model whose frequency f_r stays within
+ * LOCK_TOL of the structure's f_s while it does not follow the shedding frequency
+ * f_v = St U/D (|f_r/f_v − 1| > FOLLOW_TOL) — or, at the critical speed itself (f_v within
+ * LOCK_TOL of f_s), a limit cycle at f_s. The evidence gives the three frequencies, U/U_vc
+ * = f_v/f_s and the band the response frequency spanned over the last cycles. */
+#define LOCK_TOL 0.02
+#define FOLLOW_TOL 0.01
+static void check_lock_in(ae_events *ev, ae_events_summary *s, int dof) {
+  const dof_track *d = &ev->d[dof];
+  double fv = s->shedding_hz, fs = s->structure_hz, fr = s->frequency_hz;
+  if (s->verdict != AE_VERDICT_LIMIT_CYCLE || dof != ev->heave || !(fv > 0) || !(fs > 0) ||
+      !(fr > 0))
+    return;
+  double off_s = fabs(fr / fs - 1), off_v = fabs(fr / fv - 1), vs = fabs(fv / fs - 1);
+  if (!(off_s <= LOCK_TOL && (off_v > FOLLOW_TOL || vs <= LOCK_TOL))) return;
+  /* the band of the response frequency: full periods (maximum to maximum) of the last
+   * 2·lco_cycles half cycles */
+  size_t L = 2 * ev->c.lco_cycles, n = d->n_amp;
+  double pmin = INFINITY, pmax = 0;
+  for (size_t i = n > L + 2 ? n - L : 2; i < n; i++) {
+    double P = d->at[i] - d->at[i - 2];
+    pmin = fmin(pmin, P);
+    pmax = fmax(pmax, P);
+  }
+  char prev[640];
+  snprintf(prev, sizeof prev, "%s", s->evidence);
+  s->verdict = AE_VERDICT_LOCK_IN;
+  snprintf(s->evidence, sizeof s->evidence,
+           "%s locked at %.6g Hz (band %.6g to %.6g Hz over the last cycles), %.3g %% from the "
+           "structure's frequency %.6g Hz, while the shedding frequency St U/D is %.6g Hz "
+           "(U/U_vc = %.4g); %.300s",
+           d->name, fr, pmax > 0 ? 1 / pmax : NAN, pmin < INFINITY ? 1 / pmin : NAN,
+           100 * off_s, fs, fv, fv / fs, prev);
+}
+
 /* ---------------------------------------------------------------- feeding */
 
 static int add_amplitude(ae_events *ev, int dof, double t, double A) {
@@ -838,6 +875,8 @@ void ae_events_finish(ae_events *ev, double t, const double *y, double t_end) {
   s->frequency_hz_se = e.frequency_hz_se;
   s->log_decrement = e.log_decrement;
   s->log_decrement_se = e.log_decrement_se;
+  ae_model_vortex_frequencies(ev->m, &s->shedding_hz, &s->structure_hz);
+  check_lock_in(ev, s, dof);
   for (size_t i = 0; i < ev->nd; i++) last_cycle(&ev->d[i], &s->amplitude[i], &s->mean[i]);
   s->amplitude_x = ev->heave >= 0 ? s->amplitude[ev->heave] : 0;
   s->mean_x = ev->heave >= 0 ? s->mean[ev->heave] : 0;

@@ -15,7 +15,8 @@
  * t_k against k (half periods); the logarithmic decrement δ = −σ T = ln(A_k / A_{k+2}).
  *
  * Verdicts (docs/output.md "Verdicts"): decaying, growing, limit_cycle, divergence,
- * irregular, limit_exceeded, and undetermined when too few turning points exist. Stop rules
+ * irregular, limit_exceeded, lock_in (the limit cycle of a vortex-shedding model whose
+ * frequency locked to the structure's), and undetermined when too few turning points exist. Stop rules
  * end a run as soon as its verdict is settled; [run] t_end always bounds it.
  *
  * An ae_events object is fed by one integration (its observer) from one thread; it holds no
@@ -39,9 +40,11 @@ typedef enum ae_verdict {
   AE_VERDICT_LIMIT_CYCLE = 3,
   AE_VERDICT_DIVERGENCE = 4,
   AE_VERDICT_IRREGULAR = 5,
-  AE_VERDICT_LIMIT_EXCEEDED = 6
+  AE_VERDICT_LIMIT_EXCEEDED = 6,
+  AE_VERDICT_LOCK_IN = 7 /* a vortex-shedding model's limit cycle at the structure's
+                            frequency instead of St U/D (docs/output.md) */
 } ae_verdict;
-#define AE_VERDICT_COUNT 7
+#define AE_VERDICT_COUNT 8
 
 /* Same order as the scenario's [events] stop and alpha_limit choices. */
 typedef enum ae_stop_rule {
@@ -127,6 +130,9 @@ typedef struct ae_events_summary {
   char limit[16];           /* "theta_max", "x_max", "alpha_range" or "" */
   double limit_time;        /* NaN if none */
   size_t n_peaks;
+  /* Vortex-shedding models (ae_model_vortex_frequencies), NaN otherwise: the shedding
+   * frequency St U/D and the structure's cross-flow frequency f_s, Hz. */
+  double shedding_hz, structure_hz;
   char evidence[640];
 } ae_events_summary;
 

@@ -21,7 +21,7 @@ KINDS = ("sweep",)
 
 ROWS = "/sweep/rows"
 VERDICT_CODES = {0: "undetermined", 1: "decaying", 2: "growing", 3: "limit_cycle",
-                 4: "divergence", 5: "irregular", 6: "limit_exceeded"}
+                 4: "divergence", 5: "irregular", 6: "limit_exceeded", 7: "lock_in"}
 # Swept keys that are the speed, and the units of the linear file's speed they match.
 SPEED_KEYS = {"flow.U": "mps", "typical_section.U_star": "scenario"}
 
