@@ -1,0 +1,355 @@
+/* Vortex-induced vibration: the three vortex-shedding aero models against their closed
+ * forms and their source, and the event layer's lock_in verdict (issue 13).
+ *
+ * - wake_oscillator (Facchinetti, de Langre & Biolley 2004, J. Fluids Struct. 19:123) with
+ *   the parameters of their §4.2 (ε = 0.3, A = 12, St = 0.2, C_L0 = 0.3, γ = 0.8,
+ *   ξ = 3.1e-3, M = 2e-4, i.e. mass ratio μ = C_L0/(16π² St² M) = 237.5): outside lock-in
+ *   the response follows St U/D within 1 %, inside it stays within 2 % of f_s; the peak
+ *   amplitude against the harmonic balance of the paper's equations, the lock-in band
+ *   against the coupled-mode band of the same equations (de Langre 2006, J. Fluids Struct.
+ *   22:783: (1 − δ)² < AM < (1 + δ)², δ = f_s/f_v), and the hysteresis of the upper edge.
+ * - flaga (seed 002 eqs. 51–56): the steady amplitude against the root of
+ *   Y/(1 + αY)³ = ½ρU² C/(2ζ m ω²) within 0.5 %, never above 0.5 D/α.
+ * - vortex_harmonic: the resonant amplitude against the forced damped oscillator with the
+ *   aerodynamic damping, F0/sqrt((k − mω²)² + ((c − ½ρUD Y1)ω)²), within 0.5 %.
+ *
+ * The section: D = 0.1 m (geometry.chord = area), heave only, f_s = 1 Hz, so that
+ * U_vc = f_s D/St = 0.5 m/s. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aesim/events.h"
+#include "aesim/model.h"
+#include "aesim/scenario.h"
+#include "aesim/simulate.h"
+#include "check.h"
+#include "fixture.h"
+
+#define D 0.1
+#define RHO 1.225
+#define MASS 2.909         /* μ ρ D² with μ = 237.47: M = 2e-4 */
+#define K_X 114.84301      /* m (2π)²: f_s = 1 Hz */
+#define U_VC 0.5
+
+/* Facchinetti et al. §4.2: γ = C_D/(4π St) = 0.8 is the polar's C_D = 2.0106. */
+static const char *WAKE =
+    "[structure]\ndofs = heave\nm = 2.909\nk_x = 114.84301\nzeta_x = 0.0031\n"
+    "[geometry]\nchord = 0.1\n[flow]\nrho = 1.225\nU = 0.5\n"
+    "[aero]\nmodel = wake_oscillator\n"
+    "[polar]\nmodel = linear\ncl_alpha = 0\ncd0 = 2.0106193\n"
+    "[initial]\nx = 0.001\n[run]\nt_end = 1500\noutput_interval = 0.05\n";
+
+typedef struct outcome {
+  ae_events_summary s;
+  double peak_x; /* max |x| over the samples, m */
+  double y_final[AE_MAX_STATES];
+  size_t n;
+} outcome;
+
+typedef struct peak_obs {
+  int ix;
+  double peak;
+} peak_obs;
+
+static int sample_peak(void *user, double t, const double *y, ae_error *err) {
+  (void)t; (void)err;
+  peak_obs *p = user;
+  if (fabs(y[p->ix]) > p->peak) p->peak = fabs(y[p->ix]);
+  return 0;
+}
+
+/* One run with the event layer (stop rule steady), from the scenario's initial state or
+ * from y_start (the aero and structural states of a previous run: continuation). */
+static outcome run(const char *text, const char *const *sets, size_t n, const double *y_start) {
+  outcome o;
+  memset(&o, 0, sizeof o);
+  built b = build(text, sets, n);
+  ae_error err;
+  ae_events_config c;
+  ae_sim_options so;
+  ae_events *ev = NULL;
+  double y0[AE_MAX_STATES];
+  o.n = ae_model_nstates(b.m);
+  int rc = ae_events_config_from_params(ae_model_params(b.m), b.polar, AE_STOP_STEADY, &c, &err);
+  if (!rc) rc = ae_model_initial_state(b.m, y0, &err);
+  if (!rc && y_start) {
+    memcpy(y0, y_start, o.n * sizeof *y0);
+    y0[o.n - 1] = y0[o.n - 2] = 0; /* the work integrals restart */
+  }
+  peak_obs po = {ae_model_dof(b.m, (size_t)ae_model_dof_index(b.m, AE_DOF_HEAVE))->q, 0};
+  ae_sim_observer inner = {&po, sample_peak, 0, NULL, NULL};
+  ae_sim_options_from_params(ae_model_params(b.m), &so);
+  if (!rc) rc = ae_events_simulate(b.m, y0, &so, &c, &inner, &ev, o.y_final, NULL, &err);
+  if (rc) {
+    char buf[1024];
+    ae_error_format(&err, buf, sizeof buf);
+    printf("FAIL run: %s\n", buf);
+    check_failures++;
+  }
+  if (ev) o.s = *ae_events_result(ev);
+  o.peak_x = po.peak;
+  ae_events_free(ev);
+  unbuild(&b);
+  return o;
+}
+
+static outcome run_wake(double U, const double *y_start) {
+  char set[64];
+  snprintf(set, sizeof set, "flow.U=%.17g", U);
+  return run(WAKE, (const char *const[]){set}, 1, y_start);
+}
+
+/* ------------------------------------------------------------ wake oscillator */
+
+/* Harmonic balance of Facchinetti et al.'s dimensionless equations (their eqs. 6–7, time
+ * Ω_f t, y = x/D):  ÿ + d ẏ + δ² y = M q,  q̈ + ε (q² − 1) q̇ + q = A ÿ, d = 2ξδ + γ/μ.
+ * With y = Re(Y e^{iωτ}), q = Re(Q e^{iωτ}) and ε(q² − 1)q̇ → iωε(|Q|²/4 − 1)Q:
+ *   real part  (1 − W)((δ² − W)² + W d²) + A M W (δ² − W) = 0   (W = ω²)
+ *   imag. part |Q|² = 4 (1 + A M W d / (ε ((δ² − W)² + W d²))),  |Y| = M|Q|/sqrt(...).
+ * Returns the largest |Y| over the real roots W. */
+static double hb_amplitude(double delta, double M, double A, double eps, double d) {
+  double best = 0, d2 = delta * delta;
+#define HB_F(W) ((1 - (W)) * ((d2 - (W)) * (d2 - (W)) + (W) * d * d) + A * M * (W) * (d2 - (W)))
+  const int N = 4000;
+  for (int i = 0; i < N; i++) {
+    double a = 0.3 + 1.7 * i / N, b = 0.3 + 1.7 * (i + 1) / N;
+    if (HB_F(a) * HB_F(b) > 0) continue;
+    for (int k = 0; k < 60; k++) {
+      double c = 0.5 * (a + b);
+      if (HB_F(a) * HB_F(c) <= 0) b = c; else a = c;
+    }
+    double W = 0.5 * (a + b), den = (d2 - W) * (d2 - W) + W * d * d;
+    double Q = sqrt(4 * (1 + A * M * W * d / (eps * den)));
+    best = fmax(best, M * Q / sqrt(den));
+  }
+#undef HB_F
+  return best;
+}
+
+static void test_wake_frequencies(void) {
+  const double fs = 1.0;
+  char what[200];
+  /* Outside lock-in: the wake oscillates at its own frequency, St U/D (less its van der
+   * Pol shift ε²/16 ≈ 0.6 %), and the structure follows it. */
+  const double outside[] = {0.6, 0.8, 1.3};
+  for (size_t i = 0; i < 3; i++) {
+    outcome o = run_wake(outside[i] * U_VC, NULL);
+    double fv = 0.2 * outside[i] * U_VC / D;
+    snprintf(what, sizeof what, "wake, U/U_vc = %.2g: response frequency = St U/D (1 %%)",
+             outside[i]);
+    CHECK_CLOSE(o.s.frequency_hz, fv, 0.01, 0, what);
+    CHECK_CLOSE(o.s.shedding_hz, fv, 1e-12, 0, "summary's shedding frequency St U/D");
+    snprintf(what, sizeof what, "wake, U/U_vc = %.2g: verdict %s is limit_cycle, not lock_in",
+             outside[i], ae_verdict_name(o.s.verdict));
+    CHECK(o.s.verdict == AE_VERDICT_LIMIT_CYCLE, what);
+  }
+  /* Inside: the response stays at the structure's frequency while St U/D moves 4 %. */
+  const double inside[] = {0.97, 1.0, 1.04};
+  for (size_t i = 0; i < 3; i++) {
+    outcome o = run_wake(inside[i] * U_VC, NULL);
+    snprintf(what, sizeof what, "wake, U/U_vc = %.3g: response frequency = f_s (2 %%)", inside[i]);
+    CHECK_CLOSE(o.s.frequency_hz, fs, 0.02, 0, what);
+    CHECK_CLOSE(o.s.structure_hz, sqrt(K_X / MASS) / (2 * M_PI), 1e-12, 0,
+                "summary's structure frequency sqrt(k/m)/2pi");
+    snprintf(what, sizeof what, "wake, U/U_vc = %.3g: verdict %s is lock_in", inside[i],
+             ae_verdict_name(o.s.verdict));
+    CHECK(o.s.verdict == AE_VERDICT_LOCK_IN, what);
+    if (i == 2) {
+      printf("info evidence: %s\n", o.s.evidence);
+      CHECK(strstr(o.s.evidence, "U/U_vc = 1.04") != NULL, "the evidence gives U/U_vc");
+    }
+  }
+}
+
+/* Lock-in from rest: is the run at U locked? */
+static int locked(double U) { return run_wake(U, NULL).s.verdict == AE_VERDICT_LOCK_IN; }
+
+static double edge(double lo, double hi, int lo_locked) {
+  for (int k = 0; k < 9; k++) {
+    double mid = 0.5 * (lo + hi);
+    if (locked(mid) == lo_locked) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+static void test_wake_paper(void) {
+  const double St = 0.2, eps = 0.3, A = 12, CL0 = 0.3, xi = 0.0031;
+  const double mu = MASS / (RHO * D * D), M = CL0 / (16 * M_PI * M_PI * St * St * mu);
+  const double gamma = 2.0106193 / (4 * M_PI * St);
+  printf("info Facchinetti et al. 2004 §4.2 parameters: mu = %.6g, M = %.6g, gamma = %.6g\n",
+         mu, M, gamma);
+  CHECK_CLOSE(M, 2e-4, 1e-3, 0, "the section has the paper's mass number M = 2e-4");
+  CHECK_CLOSE(gamma, 0.8, 1e-6, 0, "the polar's C_D gives the paper's gamma = 0.8");
+  /* Peak amplitude: the harmonic balance over U_r = U/(f_s D) = 4.7 .. 5.4, and the time
+   * domain over U/U_vc = 0.98 .. 1.07 from rest. */
+  double hb_peak = 0, hb_ur = 0;
+  for (int i = 0; i <= 140; i++) {
+    double Ur = 4.7 + 0.005 * i, delta = 1 / (St * Ur), d = 2 * xi * delta + gamma / mu;
+    double y = hb_amplitude(delta, M, A, eps, d);
+    if (y > hb_peak) hb_peak = y, hb_ur = Ur;
+  }
+  double td_peak = 0, td_u = 0;
+  for (int i = 0; i <= 18; i++) {
+    double U = U_VC * (0.98 + 0.005 * i);
+    outcome o = run_wake(U, NULL);
+    if (o.s.amplitude_x / D > td_peak) td_peak = o.s.amplitude_x / D, td_u = U / U_VC;
+  }
+  printf("info peak amplitude: time domain %.6g D at U/U_vc = %.4g; harmonic balance %.6g D "
+         "at U_r = %.4g (U/U_vc = %.4g)\n", td_peak, td_u, hb_peak, hb_ur, hb_ur * St);
+  CHECK_CLOSE(td_peak, hb_peak, 0.10, 0,
+              "wake: peak amplitude y/D = harmonic balance of the paper's equations (10 %)");
+  /* The lock-in band from rest against the coupled-mode band (de Langre 2006):
+   * U/U_vc = 1/δ from 1/(1 + sqrt(AM)) to 1/(1 − sqrt(AM)). */
+  double lo = edge(0.90 * U_VC, U_VC, 0) / U_VC, hi = edge(U_VC, 1.12 * U_VC, 1) / U_VC;
+  double lin_lo = 1 / (1 + sqrt(A * M)), lin_hi = 1 / (1 - sqrt(A * M));
+  printf("info lock-in band from rest U/U_vc = %.5g .. %.5g (width %.4g); coupled-mode band "
+         "%.5g .. %.5g (width %.4g)\n", lo, hi, hi - lo, lin_lo, lin_hi, lin_hi - lin_lo);
+  CHECK_CLOSE(lo, lin_lo, 0.02, 0, "wake: lower edge of lock-in U/U_vc = coupled-mode band (2 %)");
+  CHECK_CLOSE(hi, lin_hi, 0.02, 0, "wake: upper edge of lock-in U/U_vc = coupled-mode band (2 %)");
+  CHECK_CLOSE(hi - lo, lin_hi - lin_lo, 0.15, 0,
+              "wake: width of the lock-in band = coupled-mode band's (15 %)");
+  /* Hysteresis: continued from the locked motion just inside the upper edge, the run just
+   * beyond it stays locked (the up sweep of the paper's Fig. 5c), from rest it does not. */
+  outcome in = run_wake(0.99 * hi * U_VC, NULL);
+  double U_out = 1.015 * hi * U_VC;
+  outcome cont = run_wake(U_out, in.y_final), rest = run_wake(U_out, NULL);
+  char what[200];
+  snprintf(what, sizeof what, "hysteresis at U/U_vc = %.4g: continued run %s (amplitude %.4g D), "
+           "from rest %s (amplitude %.4g D)", U_out / U_VC, ae_verdict_name(cont.s.verdict),
+           cont.s.amplitude_x / D, ae_verdict_name(rest.s.verdict), rest.s.amplitude_x / D);
+  CHECK(in.s.verdict == AE_VERDICT_LOCK_IN && cont.s.verdict == AE_VERDICT_LOCK_IN &&
+            rest.s.verdict != AE_VERDICT_LOCK_IN &&
+            cont.s.amplitude_x > 5 * rest.s.amplitude_x, what);
+}
+
+/* ------------------------------------------------------------ Flaga */
+
+static void flaga_case(double fraction) {
+  /* K = ½ρU² C/(2ζ m ω²) = fraction · 0.148/α (the largest forcing with a steady amplitude) */
+  const double alpha = 0.7, C = 0.3, U = U_VC, w = sqrt(K_X / MASS);
+  const double Kmax = 4.0 / 27.0 / alpha, K = fraction * Kmax;
+  const double zeta = 0.5 * RHO * U * U * C / (2 * K * MASS * w * w);
+  char text[1024], what[200];
+  snprintf(text, sizeof text,
+           "[structure]\ndofs = heave\nm = %.17g\nk_x = %.17g\nzeta_x = %.17g\n"
+           "[geometry]\nchord = %g\n[flow]\nrho = %g\nU = %g\n"
+           "[aero]\nmodel = flaga\nalpha_sa = %g\nC_sao = %g\n"
+           "[polar]\nmodel = linear\ncl_alpha = 0\n"
+           "[solver]\nrtol = 1e-10\natol = 1e-12\n"
+           "[run]\nt_end = 12000\noutput_interval = 0.05\n",
+           MASS, K_X, zeta, D, RHO, U, alpha, C);
+  outcome o = run(text, NULL, 0, NULL);
+  /* The stable (smaller) root of Y/(1 + αY)³ = K, Y in D, on [0, 0.5/α]. */
+  double a = 0, b = 0.5 / alpha;
+  for (int k = 0; k < 100; k++) {
+    double c = 0.5 * (a + b);
+    if (c / pow(1 + alpha * c, 3) < K) a = c; else b = c;
+  }
+  double Y = 0.5 * (a + b) * D;
+  printf("info flaga K = %.4g of 0.148/alpha: zeta = %.5g, closed-form Y = %.6g D, verdict %s\n",
+         fraction, zeta, Y / D, ae_verdict_name(o.s.verdict));
+  snprintf(what, sizeof what, "flaga K = %.2g Kmax: time-domain steady amplitude = closed form "
+           "(eq. 56) (0.5 %%)", fraction);
+  CHECK_CLOSE(o.s.amplitude_x, Y, 0.005, 0, what);
+  snprintf(what, sizeof what, "flaga K = %.2g Kmax: max |x| %.6g D over the run never above "
+           "0.5 D/alpha_sa = %.6g D", fraction, o.peak_x / D, 0.5 / alpha);
+  CHECK(o.peak_x < 0.5 * D / alpha, what);
+  CHECK(o.s.verdict == AE_VERDICT_LOCK_IN, "flaga: the steady motion is lock_in");
+  CHECK_CLOSE(o.s.frequency_hz, 1.0, 0.02, 0, "flaga: at the structure's frequency (2 %)");
+}
+
+/* ------------------------------------------------------------ harmonic */
+
+static void harmonic_case(double u_ratio, double Y1) {
+  const double C = 0.7, zeta = 0.005, U = u_ratio * U_VC;
+  const double c = 2 * zeta * sqrt(K_X * MASS), ca = -0.5 * RHO * U * D * Y1;
+  const double wv = 2 * M_PI * 0.2 * U / D, F0 = 0.5 * RHO * U * U * D * C;
+  const double Y = F0 / hypot(K_X - MASS * wv * wv, (c + ca) * wv);
+  char text[1024], what[200];
+  snprintf(text, sizeof text,
+           "[structure]\ndofs = heave\nm = %.17g\nk_x = %.17g\nzeta_x = %g\n"
+           "[geometry]\nchord = %g\n[flow]\nrho = %g\nU = %.17g\n"
+           "[aero]\nmodel = vortex_harmonic\nC_lat = %g\nY1 = %g\n"
+           "[polar]\nmodel = linear\ncl_alpha = 0\n"
+           "[solver]\nrtol = 1e-10\natol = 1e-12\n"
+           "[run]\nt_end = 3000\noutput_interval = 0.05\n",
+           MASS, K_X, zeta, D, RHO, U, C, Y1);
+  outcome o = run(text, NULL, 0, NULL);
+  printf("info harmonic U/U_vc = %g, Y1 = %g: c = %.5g, c_a = %.5g N s/m/m, closed-form Y = "
+         "%.6g m, verdict %s\n", u_ratio, Y1, c, ca, Y, ae_verdict_name(o.s.verdict));
+  snprintf(what, sizeof what, "harmonic U/U_vc = %g, Y1 = %g: steady amplitude = forced damped "
+           "oscillator with aerodynamic damping (0.5 %%)", u_ratio, Y1);
+  CHECK_CLOSE(o.s.amplitude_x, Y, 0.005, 0, what);
+  snprintf(what, sizeof what, "harmonic U/U_vc = %g: response at St U/D (1 %%)", u_ratio);
+  CHECK_CLOSE(o.s.frequency_hz, wv / (2 * M_PI), 0.01, 0, what);
+  ae_verdict want = fabs(u_ratio - 1) < 0.02 ? AE_VERDICT_LOCK_IN : AE_VERDICT_LIMIT_CYCLE;
+  snprintf(what, sizeof what, "harmonic U/U_vc = %g: verdict %s (want %s)", u_ratio,
+           ae_verdict_name(o.s.verdict), ae_verdict_name(want));
+  CHECK(o.s.verdict == want, what);
+}
+
+/* ------------------------------------------------------------ model plumbing */
+
+static void test_plumbing(void) {
+  built b = build(WAKE, NULL, 0);
+  size_t n = ae_model_nstates(b.m);
+  CHECK(n == 2 + 2 + 2 + 2 && !strcmp(ae_model_state_name(b.m, 4), "wake_q") &&
+            !strcmp(ae_model_state_name(b.m, 5), "wake_qdot"),
+        "wake_oscillator: states x, theta, xdot, thetadot, wake_q, wake_qdot, work integrals");
+  /* The RHS: the wake's q̈ carries (A/D) ẍ with ẍ from the structural solve. */
+  double y[AE_MAX_STATES] = {0}, yd[AE_MAX_STATES];
+  ae_error err;
+  y[0] = 0.002;  /* x */
+  y[2] = 0.01;   /* xdot */
+  y[4] = 1.5;    /* q */
+  y[5] = -0.7;   /* qdot */
+  CHECK(ae_model_rhs(b.m, 0, y, yd, &err) == 0, "rhs");
+  const double U = 0.5, Wf = 2 * M_PI * 0.2 * U / D;
+  /* ẍ = [¼ρU²D C_L0 q − ½ρ D C_D Vr ẋ − c ẋ − k x]/m (the drag at the exact inflow) */
+  double Vr = hypot(U, 0.01), c = 2 * 0.0031 * sqrt(K_X * MASS);
+  double F = 0.25 * RHO * U * U * D * 0.3 * 1.5 - 0.5 * RHO * D * 2.0106193 * Vr * 0.01;
+  double xdd = (F - c * 0.01 - K_X * 0.002) / MASS;
+  CHECK_CLOSE(yd[2], xdd, 1e-12, 1e-15, "heave acceleration: vortex load + drag - springs");
+  double qdd = -0.3 * Wf * (1.5 * 1.5 - 1) * -0.7 - Wf * Wf * 1.5 + 12 / D * xdd;
+  CHECK_CLOSE(yd[5], qdd, 1e-12, 1e-15, "wake: q'' = -eps Wf (q^2-1) q' - Wf^2 q + (A/D) x''");
+  double fv, fs;
+  CHECK(ae_model_vortex_frequencies(b.m, &fv, &fs) == 1, "a vortex model reports frequencies");
+  CHECK_CLOSE(fv, 1.0, 1e-12, 0, "f_v = St U/D");
+  unbuild(&b);
+  built q = build("[structure]\ndofs = heave\nm = 1\nk_x = 10\n[geometry]\nchord = 0.1\n"
+                  "[flow]\nU = 1\n[polar]\nmodel = linear\n[run]\nt_end = 1\n", NULL, 0);
+  CHECK(ae_model_vortex_frequencies(q.m, &fv, &fs) == 0 && isnan(fv) && isnan(fs),
+        "quasi_steady is not a vortex model: 0, NaN");
+  unbuild(&q);
+  /* Heave must move. */
+  ae_scenario *s = NULL;
+  ae_polar *polar = NULL;
+  ae_model *m = NULL;
+  const char *pitch_only =
+      "[structure]\ndofs = pitch\nm = 1\nJ = 0.01\nk_theta = 10\n[geometry]\nchord = 0.1\n"
+      "[flow]\nU = 1\n[aero]\nmodel = flaga\n[polar]\nmodel = linear\n[run]\nt_end = 1\n";
+  int rc = ae_scenario_parse("p.ini", pitch_only, ".", NULL, 0, &s, &err);
+  if (!rc) rc = ae_scenario_make_polar(s, &polar, &err);
+  if (!rc) rc = ae_model_create(ae_scenario_params(s), polar, &m, &err);
+  printf("info refusal: %s (key %s)\n", err.msg, err.key);
+  CHECK(rc != 0 && !strcmp(err.key, "structure.dofs") && strstr(err.msg, "heave"),
+        "flaga without a moving heave dof is refused, naming structure.dofs");
+  ae_model_free(m);
+  ae_polar_free(polar);
+  ae_scenario_free(s);
+}
+
+int main(void) {
+  test_plumbing();
+  test_wake_frequencies();
+  test_wake_paper();
+  flaga_case(0.5);
+  flaga_case(0.9);
+  harmonic_case(1.0, 0.3);
+  harmonic_case(1.0, 0.0);
+  harmonic_case(0.9, 0.3);
+  harmonic_case(1.15, -0.5);
+  return check_done();
+}
