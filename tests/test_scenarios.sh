@@ -54,6 +54,10 @@ check langenuen_bridge_deck decaying "-0.01 < d['growth_rate'] < 0"
 # the drag's static deflection rho U^2 B C_D/(2 k_y) = 1.2 to 1.5 m (C_D 0.125 to 0.15).
 check langenuen_deck_3dof decaying "-0.0066 < d['growth_rate'] < -0.0059 and 1.1 < d['final_state']['y'] < 1.5"
 check sharp_edged_gust_fixed_airfoil undetermined
+# Vortex lock-in of the chimney (wake oscillator): heave at the structure's 1 Hz although
+# St U/D = 1.02 Hz, amplitude near the harmonic balance 0.080 D, sway at the drag's static
+# deflection rho U^2 D C_D/(2 k_y) = 1.235 mm.
+check chimney_vortex_lock_in lock_in "abs(d['frequency_hz'] - 1) < 0.02 and 0.072 < d['amplitude']['x'] < 0.088 and 0.00118 < d['final_state']['y'] < 0.00129"
 
 # The galloping limit cycle against Krylov–Bogoliubov averaging (Parkinson & Smith 1964):
 # with ydot = a w sin(phi), the mean power of the Parkinson–Smith force balances the
