@@ -284,6 +284,8 @@ static int put_events(ae_h5 *h, const char *g, const ae_events *ev, ae_error *er
       F64("mean_y", s->mean_y),
       F64("limit_time", s->limit_time),
       STR("limit", s->limit),
+      F64("shedding_hz", s->shedding_hz),
+      F64("structure_hz", s->structure_hz),
   };
   char path[512];
   join(path, sizeof path, g, "envelope");
@@ -695,6 +697,8 @@ static const ae_channel SWEEP_ROW_CHANNELS[] = {
     {"t_reached", "s", "time the run stopped at"},
     {"steps", "-", "CVODE steps"},
     {"status", "-", "0, or the run's failure code (ae_status)"},
+    {"shedding_hz", "Hz", "vortex models: shedding frequency St U/D (NaN otherwise)"},
+    {"structure_hz", "Hz", "vortex models: the structure's heave frequency f_s (NaN otherwise)"},
 };
 
 static void sweep_row(const void *src, size_t i, double *row) {
@@ -702,7 +706,8 @@ static void sweep_row(const void *src, size_t i, double *row) {
   PUT_ROW(row, COUNT(SWEEP_ROW_CHANNELS), (double)i, w->value, w->direction, w->verdict, w->settled,
                w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta, w->amplitude_y,
                w->mean_y, w->frequency_hz,
-               w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status);
+               w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status,
+               w->shedding_hz, w->structure_hz);
 }
 
 static const char *sweep_verdict(const void *src, size_t i) {

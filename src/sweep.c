@@ -80,6 +80,8 @@ static void fill_row(ae_sweep_row *r, const ae_events *ev, const ae_sim_stats *s
   r->growth_rate_se = e->growth_rate_se;
   r->t_reached = st->t_reached;
   r->steps = st->steps;
+  r->shedding_hz = e->shedding_hz;
+  r->structure_hz = e->structure_hz;
 }
 
 /* Model, start state, event layer, integration: all local to this call. */
@@ -87,7 +89,7 @@ static void run_job(const sweep_ctx *c, sweep_job *j) {
   ae_sweep_row *r = j->row;
   r->amplitude_x = r->amplitude_theta = r->amplitude_y = r->mean_x = r->mean_theta =
       r->mean_y = r->frequency_hz =
-      r->growth_rate = r->growth_rate_se = NAN;
+      r->growth_rate = r->growth_rate_se = r->shedding_hz = r->structure_hz = NAN;
   ae_error err;
   ae_model *m = NULL;
   double *y0 = NULL;

@@ -45,6 +45,7 @@ typedef struct ae_sweep_row {
   double mean_x, mean_theta, mean_y;
   double frequency_hz, growth_rate, growth_rate_se, t_reached;
   long steps;
+  double shedding_hz, structure_hz; /* vortex models: St U/D and f_s, Hz (NaN otherwise) */
 } ae_sweep_row;
 
 typedef struct ae_sweep_result {

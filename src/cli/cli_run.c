@@ -55,6 +55,8 @@ static void print_events_json(json_writer *w, const ae_run_result *r) {
     if (strcmp(e->dof_name[i], "x") && strcmp(e->dof_name[i], "theta"))
       json_number(w, e->dof_name[i], e->amplitude[i]);
   json_end_object(w);
+  json_number(w, "shedding_hz", e->shedding_hz);
+  json_number(w, "structure_hz", e->structure_hz);
   json_string(w, "evidence", e->evidence);
 }
 

@@ -136,6 +136,8 @@ static void print_json(const char *path, const ae_sweep_result *r, int status, c
       json_number(&w, "frequency_hz", x->frequency_hz);
       json_number(&w, "growth_rate", x->growth_rate);
       json_number(&w, "t_reached", x->t_reached);
+      json_number(&w, "shedding_hz", x->shedding_hz);
+      json_number(&w, "structure_hz", x->structure_hz);
       if (x->status) json_string(&w, "error", x->error);
       json_end_object(&w);
     }
