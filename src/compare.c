@@ -199,6 +199,7 @@ static int growth_sign(const ae_compare_run *r) {
   case AE_VERDICT_DECAYING: return -1;
   case AE_VERDICT_GROWING: return 1;
   case AE_VERDICT_LIMIT_CYCLE:
+  case AE_VERDICT_LOCK_IN: /* a vortex model's limit cycle (events.h) */
     return isfinite(r->growth_rate) ? (r->growth_rate > 0) - (r->growth_rate < 0) : 0;
   default: return 0;
   }

@@ -206,7 +206,8 @@ static int resolve_values(const char *path, const ae_sweep_options *o, const ae_
 static double motion_size(const ae_sweep_row *r, double b) {
   if (r->status) return NAN;
   if (r->verdict == AE_VERDICT_DECAYING) return 0;
-  if (r->verdict != AE_VERDICT_LIMIT_CYCLE) return NAN;
+  /* lock_in is a vortex model's limit cycle (events.h) */
+  if (r->verdict != AE_VERDICT_LIMIT_CYCLE && r->verdict != AE_VERDICT_LOCK_IN) return NAN;
   double ax = isfinite(r->amplitude_x) ? r->amplitude_x / b : 0;
   double at = isfinite(r->amplitude_theta) ? r->amplitude_theta : 0;
   double ay = isfinite(r->amplitude_y) ? r->amplitude_y / b : 0;
