@@ -319,6 +319,20 @@ def main():
             < 1e-4, "bifurcation", sweep_file, "--linear", linear_file)
     plot_ok("compare", lambda s: s["linear_flutter_speed"] is not None and s["speeds"] >= 3,
             "compare", compare_file)
+    # Vortex lock-in of the chimney (wake oscillator) over U/U_vc = 0.92 .. 1.1, up and
+    # down: both directions lock around U_vc, the down sweep's band reaches lower (the
+    # hysteresis of the lower edge), and the peak is near the harmonic balance 0.08 D.
+    if real_sweep:
+        viv_file = path("viv_sweep.h5")
+        aesim("sweep", sc("chimney_vortex_lock_in.ini"), "--param", "flow.U=4.6:5.5:10",
+              "--both-directions", "-o", viv_file)
+        plot_ok("lockin", lambda s: s["lock_in_runs"] >= 8
+                and s["bands"]["up"][0] <= 1.0 <= s["bands"]["up"][1]
+                and s["bands"]["down"][0] <= 1.0 <= s["bands"]["down"][1]
+                and s["bands"]["down"][0] < s["bands"]["up"][0]
+                and 0.07 < s["peak_amplitude_D"] < 0.09, "lockin", viv_file)
+        expect_error("lockin_not_vortex", 2, "not a sweep of a vortex-shedding model",
+                     "lockin", sweep_file, "-o", path("err.png"))
 
     # Inches and another dpi; a PDF; the real executable and its default output name.
     rc, _, err = plot_inprocess(["orbit", run_file, "-o", path("inch.png"), "--size", "4x3in",

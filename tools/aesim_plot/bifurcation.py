@@ -3,8 +3,8 @@
 
 One point per row of /sweep/rows. Up sweeps (direction +1) are blue ▲ on a solid line, down
 sweeps (−1) orange ▽ on a dashed line, so a hysteresis loop shows as two branches. Filled
-markers are runs whose verdict is `limit_cycle`; other verdicts are grey crosses at their
-last measured amplitude (a decayed run sits near zero). A dof whose amplitudes are all zero
+markers are runs whose verdict is `limit_cycle` (or `lock_in`, a vortex model's); other
+verdicts are grey crosses at their last measured amplitude (a decayed run sits near zero). A dof whose amplitudes are all zero
 (locked) is left out.
 
 The linear flutter speed is drawn when the sweep is over the speed and the file carries it
@@ -106,7 +106,7 @@ def plot(f, fig, args):
         b = 0.5 * float(chord)
 
     axes = fig.subplots(len(dofs), 1, sharex=True, squeeze=False)[:, 0]
-    lco = d["verdict"] == "limit_cycle"
+    lco = np.isin(d["verdict"], ("limit_cycle", "lock_in"))  # lock_in: a vortex model's LCO
     styles = {"up": ("^", "-", "tab:blue", "sweep up"),
               "down": ("v", "--", "tab:orange", "sweep down")}
     for ax, dof in zip(axes, dofs):

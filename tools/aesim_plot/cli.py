@@ -24,6 +24,8 @@ COMMANDS = {
                                    " sweeps (aesim sweep file)"),
     "compare": ("compare", "linear Re λ against nonlinear measured σ, both flutter speeds"
                            " (aesim compare file)"),
+    "lockin": ("lockin", "vortex lock-in: heave amplitude x/D and response frequency f/f_s"
+                         " against U/U_vc, St U/D drawn (aesim sweep file of a vortex model)"),
 }
 
 EPILOG = """\
