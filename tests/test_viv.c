@@ -290,6 +290,63 @@ static void harmonic_case(double u_ratio, double Y1) {
   CHECK(o.s.verdict == want, what);
 }
 
+/* The harmonic model combined with the quasi-steady drag and all three dofs (pitch free but
+ * unloaded: no lift, no moment, centre of mass on the elastic axis): at U_vc the heave's
+ * resonant amplitude takes the drag's heave damping ½ρ U D C_D, the sway sits at the
+ * drag's static deflection ½ρU²D C_D/k_y. */
+static void test_harmonic_with_drag(void) {
+  const double C = 0.7, CD = 1.2, zeta = 0.005, U = U_VC;
+  const double c = 2 * zeta * sqrt(K_X * MASS), cd = 0.5 * RHO * U * D * CD;
+  const double w = sqrt(K_X / MASS), F0 = 0.5 * RHO * U * U * D * C;
+  const double Y = F0 / ((c + cd) * w), ky = 4 * K_X;
+  char text[1024];
+  snprintf(text, sizeof text,
+           "[structure]\ndofs = heave, pitch, sway\nm = %.17g\nJ = 0.01\nk_x = %.17g\n"
+           "zeta_x = %g\nk_theta = 20\nk_y = %.17g\nzeta_y = 0.01\n"
+           "[geometry]\nchord = %g\nelastic_axis = 0.5\n[flow]\nrho = %g\nU = %.17g\n"
+           "[aero]\nmodel = vortex_harmonic\nC_lat = %g\n"
+           "[polar]\nmodel = linear\ncl_alpha = 0\ncd0 = %g\nmoment_reference = 0.5\n"
+           "[solver]\nrtol = 1e-10\natol = 1e-12\n"
+           "[run]\nt_end = 3000\noutput_interval = 0.05\n",
+           MASS, K_X, zeta, ky, D, RHO, U, C, CD);
+  outcome o = run(text, NULL, 0, NULL);
+  printf("info harmonic + drag, heave, pitch, sway: c = %.5g, drag damping %.5g N s/m/m, "
+         "closed-form Y = %.6g m, verdict %s, primary dof %d\n", c, cd, Y,
+         ae_verdict_name(o.s.verdict), o.s.primary_dof);
+  CHECK_CLOSE(o.s.amplitude_x, Y, 0.005, 0,
+              "harmonic + quasi-steady drag, 3 dofs: resonant amplitude with the drag's heave "
+              "damping 1/2 rho U D C_D (0.5 %)");
+  CHECK_CLOSE(o.s.mean_y, 0.5 * RHO * U * U * D * CD / ky, 0.005, 0,
+              "the sway's mean = the drag's static deflection (0.5 %)");
+  printf("info pitch: amplitude %g rad, final theta %g rad\n", o.s.amplitude_theta, o.y_final[1]);
+  CHECK(!(fabs(o.s.amplitude_theta) > 1e-9) && fabs(o.y_final[1]) < 1e-9,
+        "the unloaded pitch stays at rest (no turning points, theta = 0)");
+  CHECK(o.s.verdict == AE_VERDICT_LOCK_IN, "verdict lock_in (heave at the critical speed)");
+}
+
+/* EN 1991-1-4:2005 Annex E.1.5.2 (approach 1): y_max/b = K K_w c_lat/(St² Sc), with the
+ * Scruton number Sc = 2 δ_s m/(ρ b²), δ_s = 2πζ, the mode-shape factor K = 1/(4π) and the
+ * correlation-length factor K_w = 1 of a section moving as a whole (uniform mode, fully
+ * correlated load). For the harmonic model at U_vc without aerodynamic damping the forced
+ * oscillator gives Y/D = ρ D² c_lat/(16π² St² ζ m): the same formula. */
+static void test_en_approach_1(void) {
+  const double C = 0.7, St = 0.2, zeta = 0.005;
+  const double Sc = 2 * (2 * M_PI * zeta) * MASS / (RHO * D * D);
+  const double y_en = D * (1 / (4 * M_PI)) * 1.0 * C / (St * St * Sc);
+  char text[1024];
+  snprintf(text, sizeof text,
+           "[structure]\ndofs = heave\nm = %.17g\nk_x = %.17g\nzeta_x = %g\n"
+           "[geometry]\nchord = %g\n[flow]\nrho = %g\nU = %.17g\n"
+           "[aero]\nmodel = vortex_harmonic\nC_lat = %g\n[polar]\nmodel = linear\n"
+           "cl_alpha = 0\n[solver]\nrtol = 1e-10\natol = 1e-12\n"
+           "[run]\nt_end = 3000\noutput_interval = 0.05\n",
+           MASS, K_X, zeta, D, RHO, sqrt(K_X / MASS) / (2 * M_PI) * D / St, C);
+  outcome o = run(text, NULL, 0, NULL);
+  printf("info EN 1991-1-4 approach 1: Sc = %.5g, y_max = %.6g m\n", Sc, y_en);
+  CHECK_CLOSE(o.s.amplitude_x, y_en, 0.005, 0,
+              "harmonic model at U_vc = EN 1991-1-4 E approach 1 with K = 1/(4 pi), K_w = 1 (0.5 %)");
+}
+
 /* ------------------------------------------------------------ model plumbing */
 
 static void test_plumbing(void) {
@@ -351,5 +408,7 @@ int main(void) {
   harmonic_case(1.0, 0.0);
   harmonic_case(0.9, 0.3);
   harmonic_case(1.15, -0.5);
+  test_harmonic_with_drag();
+  test_en_approach_1();
   return check_done();
 }
