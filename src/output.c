@@ -699,6 +699,7 @@ static const ae_channel SWEEP_ROW_CHANNELS[] = {
     {"status", "-", "0, or the run's failure code (ae_status)"},
     {"shedding_hz", "Hz", "vortex models: shedding frequency St U/D (NaN otherwise)"},
     {"structure_hz", "Hz", "vortex models: the structure's heave frequency f_s (NaN otherwise)"},
+    {"scruton_x", "-", "heave Scruton number 2 m delta_s/(rho D^2), D = geometry.area"},
 };
 
 static void sweep_row(const void *src, size_t i, double *row) {
@@ -707,7 +708,7 @@ static void sweep_row(const void *src, size_t i, double *row) {
                w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta, w->amplitude_y,
                w->mean_y, w->frequency_hz,
                w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status,
-               w->shedding_hz, w->structure_hz);
+               w->shedding_hz, w->structure_hz, w->scruton_x);
 }
 
 static const char *sweep_verdict(const void *src, size_t i) {

@@ -84,12 +84,25 @@ static void fill_row(ae_sweep_row *r, const ae_events *ev, const ae_sim_stats *s
   r->structure_hz = e->structure_hz;
 }
 
+/* The heave's Scruton number Sc = 2 m δ_s/(ρ D²), δ_s = 2π ζ_x the logarithmic decrement of
+ * the structural damping, ζ_x = C_xx/(2 sqrt(K_xx M_xx)), D = geometry.area (the reference
+ * dimension of the vortex models; EN 1991-1-4 Annex E's Sc with m the mass per unit span).
+ * NaN when heave does not move. */
+static double scruton_x(const ae_params *p) {
+  double M = p->mass[AE_DOF_HEAVE][AE_DOF_HEAVE], K = p->stiffness[AE_DOF_HEAVE][AE_DOF_HEAVE];
+  double C = p->damping[AE_DOF_HEAVE][AE_DOF_HEAVE];
+  if (!(p->moving_dofs & AE_DOF_BIT(AE_DOF_HEAVE)) || !(M > 0) || !(K > 0) || !(p->area > 0))
+    return NAN;
+  double zeta = C / (2 * sqrt(K * M));
+  return 2 * M * (2 * M_PI * zeta) / (p->rho * p->area * p->area);
+}
+
 /* Model, start state, event layer, integration: all local to this call. */
 static void run_job(const sweep_ctx *c, sweep_job *j) {
   ae_sweep_row *r = j->row;
   r->amplitude_x = r->amplitude_theta = r->amplitude_y = r->mean_x = r->mean_theta =
       r->mean_y = r->frequency_hz =
-      r->growth_rate = r->growth_rate_se = r->shedding_hz = r->structure_hz = NAN;
+      r->growth_rate = r->growth_rate_se = r->shedding_hz = r->structure_hz = r->scruton_x = NAN;
   ae_error err;
   ae_model *m = NULL;
   double *y0 = NULL;
@@ -117,6 +130,7 @@ static void run_job(const sweep_ctx *c, sweep_job *j) {
                             j->y_final, &st, &err);
   }
   if (j->ev) fill_row(r, j->ev, &st);
+  r->scruton_x = scruton_x(&j->v->p);
   r->status = rc;
   if (rc) ae_error_format(&err, r->error, sizeof r->error);
   if (!c->o->trajectories) {

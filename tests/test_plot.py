@@ -331,6 +331,14 @@ def main():
                 and s["bands"]["down"][0] <= 1.0 <= s["bands"]["down"][1]
                 and s["bands"]["down"][0] < s["bands"]["up"][0]
                 and 0.07 < s["peak_amplitude_D"] < 0.09, "lockin", viv_file)
+        # Griffin plot of the same chimney at 1.02 U_vc over the damping: locked throughout,
+        # the amplitude falling like 1/Sc (a resonance whose load saturates at C_L0).
+        griffin_file = path("griffin_sweep.h5")
+        aesim("sweep", sc("chimney_vortex_lock_in.ini"), "--param",
+              "structure.zeta_x=0.002:0.03:5", "-o", griffin_file)
+        plot_ok("griffin", lambda s: s["points"] == 5 and s["lock_in_runs"] == 5
+                and -1.1 < s["loglog_slope"] < -0.85 and s["en"]["clat"] == 0.3,
+                "griffin", griffin_file, "--en-clat", "0.3")
         expect_error("lockin_not_vortex", 2, "not a sweep of a vortex-shedding model",
                      "lockin", sweep_file, "-o", path("err.png"))
 

@@ -46,6 +46,8 @@ typedef struct ae_sweep_row {
   double frequency_hz, growth_rate, growth_rate_se, t_reached;
   long steps;
   double shedding_hz, structure_hz; /* vortex models: St U/D and f_s, Hz (NaN otherwise) */
+  double scruton_x; /* the heave's Scruton number 2 m δ_s/(ρ D²), D = geometry.area (NaN
+                       when heave does not move) */
 } ae_sweep_row;
 
 typedef struct ae_sweep_result {

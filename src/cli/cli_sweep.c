@@ -138,6 +138,7 @@ static void print_json(const char *path, const ae_sweep_result *r, int status, c
       json_number(&w, "t_reached", x->t_reached);
       json_number(&w, "shedding_hz", x->shedding_hz);
       json_number(&w, "structure_hz", x->structure_hz);
+      json_number(&w, "scruton_x", x->scruton_x);
       if (x->status) json_string(&w, "error", x->error);
       json_end_object(&w);
     }

@@ -26,6 +26,8 @@ COMMANDS = {
                            " (aesim compare file)"),
     "lockin": ("lockin", "vortex lock-in: heave amplitude x/D and response frequency f/f_s"
                          " against U/U_vc, St U/D drawn (aesim sweep file of a vortex model)"),
+    "griffin": ("griffin", "Griffin plot: heave amplitude x/D against the Scruton number"
+                           " (aesim sweep file over damping or mass)"),
 }
 
 EPILOG = """\
