@@ -152,6 +152,11 @@ int ae_quasi_steady_loads(const ae_params *p, const ae_polar *polar, const ae_ae
  * heave does not move. */
 double ae_heave_omega(const ae_params *p);
 
+/* check_keys of the vortex-shedding models: their load acts on heave, which must move with a
+ * positive stiffness and mass. The error names aero.model (the scenario layer adds the file
+ * and line) and says to fix structure.dofs. */
+int ae_vortex_check_heave(const ae_params *p, const char *model, ae_error *err);
+
 /* C_M about the elastic axis from the polar's C_M about its reference point, moved by the
  * normal force's arm: C_M,ea = C_M,ref + (e/c)(C_L cos α + C_D sin α), e the distance of
  * the reference point upstream of the elastic axis. */

@@ -50,6 +50,13 @@ int ae_quasi_steady_loads(const ae_params *p, const ae_polar *polar, const ae_ae
   return AE_OK;
 }
 
+int ae_vortex_check_heave(const ae_params *p, const char *model, ae_error *err) {
+  if (ae_heave_omega(p) > 0) return AE_OK;
+  return ae_error_set(err, AE_ERR_INPUT, NULL, 0, "model",
+                      "model = %s loads the cross-flow dof heave: structure.dofs must include "
+                      "heave, with a positive k_x and m", model);
+}
+
 double ae_heave_omega(const ae_params *p) {
   double M = p->mass[AE_DOF_HEAVE][AE_DOF_HEAVE], K = p->stiffness[AE_DOF_HEAVE][AE_DOF_HEAVE];
   if (!(p->moving_dofs & AE_DOF_BIT(AE_DOF_HEAVE)) || !(M > 0) || !(K > 0)) return 0;

@@ -48,6 +48,11 @@ static const ae_channel CHANNELS[] = {
     {"vortex_amplitude", "m", "instantaneous heave amplitude Y = sqrt(x^2 + (xdot/w_y)^2)"},
 };
 
+static int f_check_keys(const ae_params *p, const ae_key_value *keys, ae_error *err) {
+  (void)keys;
+  return ae_vortex_check_heave(p, "flaga", err);
+}
+
 static int f_create(const ae_aero_setup *setup, void **self, ae_error *err) {
   const ae_params *p = setup->p;
   double wy = ae_heave_omega(p);
@@ -117,6 +122,7 @@ const ae_aero_model ae_aero_flaga = {
                "heave frequency (seed 002 eqs. 51-56), plus the polar's quasi-steady loads",
     .keys = KEYS,
     .nkeys = NKEYS,
+    .check_keys = f_check_keys,
     .create = f_create,
     .destroy = f_destroy,
     .nstates = f_nstates,

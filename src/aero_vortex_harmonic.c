@@ -42,6 +42,11 @@ static const ae_channel CHANNELS[] = {
                             "xdot/U]"},
 };
 
+static int h_check_keys(const ae_params *p, const ae_key_value *keys, ae_error *err) {
+  (void)keys;
+  return ae_vortex_check_heave(p, "vortex_harmonic", err);
+}
+
 static int h_create(const ae_aero_setup *setup, void **self, ae_error *err) {
   const ae_params *p = setup->p;
   double wy = ae_heave_omega(p);
@@ -106,6 +111,7 @@ const ae_aero_model ae_aero_vortex_harmonic = {
                "design model), plus the polar's quasi-steady loads",
     .keys = KEYS,
     .nkeys = NKEYS,
+    .check_keys = h_check_keys,
     .create = h_create,
     .destroy = h_destroy,
     .nstates = h_nstates,

@@ -53,6 +53,11 @@ static const ae_channel CHANNELS[] = {
 static const char *const STATE_NAMES[2] = {"wake_q", "wake_qdot"};
 static const char *const STATE_UNITS[2] = {"-", "1/s"};
 
+static int w_check_keys(const ae_params *p, const ae_key_value *keys, ae_error *err) {
+  (void)keys;
+  return ae_vortex_check_heave(p, "wake_oscillator", err);
+}
+
 static int w_create(const ae_aero_setup *setup, void **self, ae_error *err) {
   const ae_params *p = setup->p;
   double ws = ae_heave_omega(p);
@@ -131,6 +136,7 @@ const ae_aero_model ae_aero_wake_oscillator = {
                "(Facchinetti, de Langre & Biolley 2004), plus the polar's quasi-steady loads",
     .keys = KEYS,
     .nkeys = NKEYS,
+    .check_keys = w_check_keys,
     .create = w_create,
     .destroy = w_destroy,
     .nstates = w_nstates,

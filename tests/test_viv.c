@@ -390,9 +390,11 @@ static void test_plumbing(void) {
   int rc = ae_scenario_parse("p.ini", pitch_only, ".", NULL, 0, &s, &err);
   if (!rc) rc = ae_scenario_make_polar(s, &polar, &err);
   if (!rc) rc = ae_model_create(ae_scenario_params(s), polar, &m, &err);
-  printf("info refusal: %s (key %s)\n", err.msg, err.key);
-  CHECK(rc != 0 && !strcmp(err.key, "structure.dofs") && strstr(err.msg, "heave"),
-        "flaga without a moving heave dof is refused, naming structure.dofs");
+  printf("info refusal: %s:%d: key %s: %s\n", err.file, err.line, err.key, err.msg);
+  CHECK(rc != 0 && !m && !strcmp(err.key, "aero.model") && err.line == 11 &&
+            strstr(err.file, "p.ini") && strstr(err.msg, "structure.dofs must include heave"),
+        "flaga without a moving heave dof is refused when the scenario is read, naming "
+        "p.ini:11, aero.model and structure.dofs");
   ae_model_free(m);
   ae_polar_free(polar);
   ae_scenario_free(s);
