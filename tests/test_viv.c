@@ -260,6 +260,28 @@ static void flaga_case(double fraction) {
   CHECK_CLOSE(o.s.frequency_hz, 1.0, 0.02, 0, "flaga: at the structure's frequency (2 %)");
 }
 
+/* Beyond the largest forcing with a steady amplitude, K > 0.148/α^sa, eq. 56 has no root:
+ * the amplitude passes 0.5 D/α^sa and keeps growing (events.x_max = 1.5 D ends the run). */
+static void flaga_beyond(void) {
+  const double alpha = 0.7, C = 0.3, U = U_VC, w = sqrt(K_X / MASS);
+  const double K = 1.2 * 4.0 / 27.0 / alpha;
+  const double zeta = 0.5 * RHO * U * U * C / (2 * K * MASS * w * w);
+  char text[1024];
+  snprintf(text, sizeof text,
+           "[structure]\ndofs = heave\nm = %.17g\nk_x = %.17g\nzeta_x = %.17g\n"
+           "[geometry]\nchord = %g\n[flow]\nrho = %g\nU = %g\n"
+           "[aero]\nmodel = flaga\nalpha_sa = %g\nC_sao = %g\n"
+           "[polar]\nmodel = linear\ncl_alpha = 0\n[events]\nx_max = %g\n"
+           "[run]\nt_end = 6000\noutput_interval = 0.05\n",
+           MASS, K_X, zeta, D, RHO, U, alpha, C, 1.5 * D);
+  outcome o = run(text, NULL, 0, NULL);
+  char what[200];
+  snprintf(what, sizeof what, "flaga K = 1.2 Kmax: no steady amplitude, verdict %s (limit_exceeded "
+           "at |x| = 1.5 D), max |x| %.4g D above 0.5 D/alpha_sa", ae_verdict_name(o.s.verdict),
+           o.peak_x / D);
+  CHECK(o.s.verdict == AE_VERDICT_LIMIT_EXCEEDED && o.peak_x > 0.5 * D / alpha, what);
+}
+
 /* ------------------------------------------------------------ harmonic */
 
 static void harmonic_case(double u_ratio, double Y1) {
@@ -406,6 +428,7 @@ int main(void) {
   test_wake_paper();
   flaga_case(0.5);
   flaga_case(0.9);
+  flaga_beyond();
   harmonic_case(1.0, 0.3);
   harmonic_case(1.0, 0.0);
   harmonic_case(0.9, 0.3);
