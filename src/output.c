@@ -725,6 +725,10 @@ int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err)
       F64("wall_seconds", r->wall_seconds),
       F64("hysteresis_from", r->hysteresis_from),
       F64("hysteresis_to", r->hysteresis_to),
+      F64("lock_in_up_from", r->lock_in_from[0]),
+      F64("lock_in_up_to", r->lock_in_to[0]),
+      F64("lock_in_down_from", r->lock_in_from[1]),
+      F64("lock_in_down_to", r->lock_in_to[1]),
   };
   int rc = put_table(h, "/sweep/rows", SWEEP_ROW_CHANNELS, COUNT(SWEEP_ROW_CHANNELS), r->n_rows,
                      sweep_row, r->rows, err);

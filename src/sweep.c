@@ -241,6 +241,18 @@ static void find_hysteresis(ae_sweep_result *r, const sweep_value *v) {
   }
 }
 
+/* The range of values of the lock_in runs, per direction. */
+static void find_lock_in(ae_sweep_result *r) {
+  for (int d = 0; d < 2; d++) r->lock_in_from[d] = r->lock_in_to[d] = NAN;
+  for (size_t k = 0; k < r->n_rows; k++) {
+    const ae_sweep_row *w = &r->rows[k];
+    if (w->status || w->verdict != AE_VERDICT_LOCK_IN) continue;
+    int d = w->direction > 0 ? 0 : 1;
+    r->lock_in_from[d] = fmin(r->lock_in_from[d], w->value);
+    r->lock_in_to[d] = fmax(r->lock_in_to[d], w->value); /* fmin/fmax skip the NaN */
+  }
+}
+
 /* ---------------------------------------------------------------- public */
 
 static void run_chain(sweep_ctx *c) {
@@ -329,6 +341,7 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
   }
   if (!rc) {
     find_hysteresis(r, v);
+    find_lock_in(r);
     r->wall_seconds = ae_clock_seconds() - t0;
   }
   if (c.out) {

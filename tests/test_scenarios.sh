@@ -83,5 +83,19 @@ print('galloping LCO amplitude %.6g m, averaging theory %.6g m (rel. diff %.2e)'
 sys.exit(0 if abs(a / a_theory - 1) < 5e-3 else 1)
 " && { echo "ok   galloping amplitude vs averaging"; pass=$((pass + 1)); } || { echo "FAIL galloping amplitude vs averaging"; fail=$((fail + 1)); }
 
+# The chimney's lock-in band from an up-and-down speed sweep (aesim sweep --json): both
+# directions lock around U_vc = 5 m/s, the up runs stay locked to a higher speed than the
+# down runs reach (hysteresis of the upper edge), and the bands lie within 0.9..1.12 U_vc.
+"$AESIM" sweep "$SRC/scenarios/chimney_vortex_lock_in.ini" --param flow.U=4.5:5.6:12 \
+    --both-directions -o "$T/viv_sweep.h5" --json | $PY -c "
+import json, sys
+d = json.load(sys.stdin)
+up = (d['lock_in_up_from'], d['lock_in_up_to']); dn = (d['lock_in_down_from'], d['lock_in_down_to'])
+print('lock-in band up %s, down %s m/s; hysteresis %s..%s m/s' % (up, dn, d['hysteresis_from'], d['hysteresis_to']))
+ok = all(v is not None for v in up + dn) and up[0] <= 5.0 <= up[1] and dn[0] <= 5.0 <= dn[1] \
+    and up[1] > dn[1] and 4.5 <= min(up[0], dn[0]) and max(up[1], dn[1]) <= 5.6 and d['hysteresis_from'] is not None
+sys.exit(0 if ok else 1)
+" && { echo "ok   chimney lock-in band and hysteresis from aesim sweep"; pass=$((pass + 1)); } || { echo "FAIL chimney lock-in band from aesim sweep"; fail=$((fail + 1)); }
+
 echo "$pass checks, $fail failed"
 [ $fail -eq 0 ]

@@ -62,6 +62,9 @@ typedef struct ae_sweep_result {
   /* Hysteresis: the range of values where the up and down runs both settled on motions of
    * clearly different amplitude (> 10 %); NaN if none (or not both directions). */
   double hysteresis_from, hysteresis_to;
+  /* Vortex lock-in: the range of values whose runs ended with the verdict lock_in, of the
+   * up runs [0] and of the down runs [1]; NaN if none. */
+  double lock_in_from[2], lock_in_to[2];
 } ae_sweep_result;
 
 /* Run the sweep of the scenario file at path; output_path (may be NULL: no file) receives

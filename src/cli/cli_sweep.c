@@ -91,6 +91,10 @@ static void print_table(const char *name, const ae_sweep_result *r) {
            w->amplitude_theta * 180 / M_PI, w->frequency_hz, w->growth_rate,
            w->settled ? "" : " (not settled)", w->status ? " FAILED" : "");
   }
+  for (int d = 0; d < 2; d++)
+    if (isfinite(r->lock_in_from[d]))
+      printf("lock-in (%s runs): %s from %.8g to %.8g\n", d ? "down" : "up", r->param,
+             r->lock_in_from[d], r->lock_in_to[d]);
   if (r->both_directions) {
     if (isfinite(r->hysteresis_from))
       printf("hysteresis: up and down sweeps settle on different motions for %s from %.8g to "
@@ -120,6 +124,10 @@ static void print_json(const char *path, const ae_sweep_result *r, int status, c
     json_bool(&w, "both_directions", r->both_directions);
     json_number(&w, "hysteresis_from", r->hysteresis_from);
     json_number(&w, "hysteresis_to", r->hysteresis_to);
+    json_number(&w, "lock_in_up_from", r->lock_in_from[0]);
+    json_number(&w, "lock_in_up_to", r->lock_in_to[0]);
+    json_number(&w, "lock_in_down_from", r->lock_in_from[1]);
+    json_number(&w, "lock_in_down_to", r->lock_in_to[1]);
     json_begin_array(&w, "rows");
     for (size_t i = 0; i < r->n_rows; i++) {
       const ae_sweep_row *x = &r->rows[i];
