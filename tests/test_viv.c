@@ -296,6 +296,10 @@ static void harmonic_case(double u_ratio, double Y1) {
            "[aero]\nmodel = vortex_harmonic\nC_lat = %g\nY1 = %g\n"
            "[polar]\nmodel = linear\ncl_alpha = 0\n"
            "[solver]\nrtol = 1e-10\natol = 1e-12\n"
+           /* to t_end: near resonance the decaying free response beats with the forced one
+            * slowly enough (1/|f_v - f_s| = 67 s at 1.015 U_vc) for the steady stop rule to
+            * take a beat for the settled cycle */
+           "[events]\nstop = never\n"
            "[run]\nt_end = 3000\noutput_interval = 0.05\n",
            MASS, K_X, zeta, D, RHO, U, C, Y1);
   outcome o = run(text, NULL, 0, NULL);
@@ -306,7 +310,7 @@ static void harmonic_case(double u_ratio, double Y1) {
   CHECK_CLOSE(o.s.amplitude_x, Y, 0.005, 0, what);
   snprintf(what, sizeof what, "harmonic U/U_vc = %g: response at St U/D (1 %%)", u_ratio);
   CHECK_CLOSE(o.s.frequency_hz, wv / (2 * M_PI), 0.01, 0, what);
-  ae_verdict want = fabs(u_ratio - 1) < 0.02 ? AE_VERDICT_LOCK_IN : AE_VERDICT_LIMIT_CYCLE;
+  ae_verdict want = fabs(u_ratio - 1) <= 0.02 ? AE_VERDICT_LOCK_IN : AE_VERDICT_LIMIT_CYCLE;
   snprintf(what, sizeof what, "harmonic U/U_vc = %g: verdict %s (want %s)", u_ratio,
            ae_verdict_name(o.s.verdict), ae_verdict_name(want));
   CHECK(o.s.verdict == want, what);
@@ -422,8 +426,20 @@ static void test_plumbing(void) {
   ae_scenario_free(s);
 }
 
+/* The lock_in rule's edges with the harmonic model, whose response always follows St U/D:
+ * at U/U_vc = 1.015 the shedding is within 2 % of f_s (the critical speed: lock_in); at 1.03
+ * the response, at St U/D, is 3 % from f_s (limit_cycle). The verdict's name and code. */
+static void test_lock_in_rule(void) {
+  CHECK(!strcmp(ae_verdict_name(AE_VERDICT_LOCK_IN), "lock_in") && AE_VERDICT_LOCK_IN == 7 &&
+            AE_VERDICT_COUNT == 8 && !strcmp(ae_verdict_name((ae_verdict)8), "unknown"),
+        "verdict 7 is lock_in, 8 verdicts");
+  harmonic_case(1.015, 0.0);
+  harmonic_case(1.03, 0.0);
+}
+
 int main(void) {
   test_plumbing();
+  test_lock_in_rule();
   test_wake_frequencies();
   test_wake_paper();
   flaga_case(0.5);
