@@ -333,6 +333,7 @@ static void test_harmonic_with_drag(void) {
            "[aero]\nmodel = vortex_harmonic\nC_lat = %g\n"
            "[polar]\nmodel = linear\ncl_alpha = 0\ncd0 = %g\nmoment_reference = 0.5\n"
            "[solver]\nrtol = 1e-10\natol = 1e-12\n"
+           "[events]\nstop = never\n"
            "[run]\nt_end = 3000\noutput_interval = 0.05\n",
            MASS, K_X, zeta, ky, D, RHO, U, C, CD);
   outcome o = run(text, NULL, 0, NULL);
@@ -365,6 +366,7 @@ static void test_en_approach_1(void) {
            "[geometry]\nchord = %g\n[flow]\nrho = %g\nU = %.17g\n"
            "[aero]\nmodel = vortex_harmonic\nC_lat = %g\n[polar]\nmodel = linear\n"
            "cl_alpha = 0\n[solver]\nrtol = 1e-10\natol = 1e-12\n"
+           "[events]\nstop = never\n"
            "[run]\nt_end = 3000\noutput_interval = 0.05\n",
            MASS, K_X, zeta, D, RHO, sqrt(K_X / MASS) / (2 * M_PI) * D / St, C);
   outcome o = run(text, NULL, 0, NULL);
