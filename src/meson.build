@@ -33,6 +33,9 @@ aero_models = [
   ['quasi_steady', 'aero_quasi_steady.c'],
   ['unsteady', 'aero_unsteady.c'],
   ['oye', 'aero_unsteady.c'], # the unsteady model plus a separation lag: same file
+  ['wake_oscillator', 'aero_wake_oscillator.c'],
+  ['flaga', 'aero_flaga.c'],
+  ['vortex_harmonic', 'aero_vortex_harmonic.c'],
 ]
 aero_registry_template = files('aero_registry.c.in')
 

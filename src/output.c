@@ -284,6 +284,8 @@ static int put_events(ae_h5 *h, const char *g, const ae_events *ev, ae_error *er
       F64("mean_y", s->mean_y),
       F64("limit_time", s->limit_time),
       STR("limit", s->limit),
+      F64("shedding_hz", s->shedding_hz),
+      F64("structure_hz", s->structure_hz),
   };
   char path[512];
   join(path, sizeof path, g, "envelope");
@@ -697,6 +699,9 @@ static const ae_channel SWEEP_ROW_CHANNELS[] = {
     {"t_reached", "s", "time the run stopped at"},
     {"steps", "-", "CVODE steps"},
     {"status", "-", "0, or the run's failure code (ae_status)"},
+    {"shedding_hz", "Hz", "vortex models: shedding frequency St U/D (NaN otherwise)"},
+    {"structure_hz", "Hz", "vortex models: the structure's heave frequency f_s (NaN otherwise)"},
+    {"scruton_x", "-", "heave Scruton number 2 m delta_s/(rho D^2), D = geometry.area"},
 };
 
 static void sweep_row(const void *src, size_t i, double *row) {
@@ -704,7 +709,8 @@ static void sweep_row(const void *src, size_t i, double *row) {
   PUT_ROW(row, COUNT(SWEEP_ROW_CHANNELS), (double)i, w->value, w->direction, w->verdict, w->settled,
                w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta, w->amplitude_y,
                w->mean_y, w->frequency_hz,
-               w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status);
+               w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status,
+               w->shedding_hz, w->structure_hz, w->scruton_x);
 }
 
 static const char *sweep_verdict(const void *src, size_t i) {
@@ -721,6 +727,10 @@ int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err)
       F64("wall_seconds", r->wall_seconds),
       F64("hysteresis_from", r->hysteresis_from),
       F64("hysteresis_to", r->hysteresis_to),
+      F64("lock_in_up_from", r->lock_in_from[0]),
+      F64("lock_in_up_to", r->lock_in_to[0]),
+      F64("lock_in_down_from", r->lock_in_from[1]),
+      F64("lock_in_down_to", r->lock_in_to[1]),
   };
   int rc = put_table(h, "/sweep/rows", SWEEP_ROW_CHANNELS, COUNT(SWEEP_ROW_CHANNELS), r->n_rows,
                      sweep_row, r->rows, err);

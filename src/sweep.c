@@ -80,6 +80,21 @@ static void fill_row(ae_sweep_row *r, const ae_events *ev, const ae_sim_stats *s
   r->growth_rate_se = e->growth_rate_se;
   r->t_reached = st->t_reached;
   r->steps = st->steps;
+  r->shedding_hz = e->shedding_hz;
+  r->structure_hz = e->structure_hz;
+}
+
+/* The heave's Scruton number Sc = 2 m δ_s/(ρ D²), δ_s = 2π ζ_x the logarithmic decrement of
+ * the structural damping, ζ_x = C_xx/(2 sqrt(K_xx M_xx)), D = geometry.area (the reference
+ * dimension of the vortex models; EN 1991-1-4 Annex E's Sc with m the mass per unit span).
+ * NaN when heave does not move. */
+static double scruton_x(const ae_params *p) {
+  double M = p->mass[AE_DOF_HEAVE][AE_DOF_HEAVE], K = p->stiffness[AE_DOF_HEAVE][AE_DOF_HEAVE];
+  double C = p->damping[AE_DOF_HEAVE][AE_DOF_HEAVE];
+  if (!(p->moving_dofs & AE_DOF_BIT(AE_DOF_HEAVE)) || !(M > 0) || !(K > 0) || !(p->area > 0))
+    return NAN;
+  double zeta = C / (2 * sqrt(K * M));
+  return 2 * M * (2 * M_PI * zeta) / (p->rho * p->area * p->area);
 }
 
 /* Model, start state, event layer, integration: all local to this call. */
@@ -87,7 +102,7 @@ static void run_job(const sweep_ctx *c, sweep_job *j) {
   ae_sweep_row *r = j->row;
   r->amplitude_x = r->amplitude_theta = r->amplitude_y = r->mean_x = r->mean_theta =
       r->mean_y = r->frequency_hz =
-      r->growth_rate = r->growth_rate_se = NAN;
+      r->growth_rate = r->growth_rate_se = r->shedding_hz = r->structure_hz = r->scruton_x = NAN;
   ae_error err;
   ae_model *m = NULL;
   double *y0 = NULL;
@@ -115,6 +130,7 @@ static void run_job(const sweep_ctx *c, sweep_job *j) {
                             j->y_final, &st, &err);
   }
   if (j->ev) fill_row(r, j->ev, &st);
+  r->scruton_x = scruton_x(&j->v->p);
   r->status = rc;
   if (rc) ae_error_format(&err, r->error, sizeof r->error);
   if (!c->o->trajectories) {
@@ -204,7 +220,8 @@ static int resolve_values(const char *path, const ae_sweep_options *o, const ae_
 static double motion_size(const ae_sweep_row *r, double b) {
   if (r->status) return NAN;
   if (r->verdict == AE_VERDICT_DECAYING) return 0;
-  if (r->verdict != AE_VERDICT_LIMIT_CYCLE) return NAN;
+  /* lock_in is a vortex model's limit cycle (events.h) */
+  if (r->verdict != AE_VERDICT_LIMIT_CYCLE && r->verdict != AE_VERDICT_LOCK_IN) return NAN;
   double ax = isfinite(r->amplitude_x) ? r->amplitude_x / b : 0;
   double at = isfinite(r->amplitude_theta) ? r->amplitude_theta : 0;
   double ay = isfinite(r->amplitude_y) ? r->amplitude_y / b : 0;
@@ -221,6 +238,18 @@ static void find_hysteresis(ae_sweep_result *r, const sweep_value *v) {
     if (!(fabs(up - dn) > 0.1 * fmax(up, dn))) continue;
     r->hysteresis_from = fmin(r->hysteresis_from, v[k].value);
     r->hysteresis_to = fmax(r->hysteresis_to, v[k].value); /* fmin/fmax skip the NaN */
+  }
+}
+
+/* The range of values of the lock_in runs, per direction. */
+static void find_lock_in(ae_sweep_result *r) {
+  for (int d = 0; d < 2; d++) r->lock_in_from[d] = r->lock_in_to[d] = NAN;
+  for (size_t k = 0; k < r->n_rows; k++) {
+    const ae_sweep_row *w = &r->rows[k];
+    if (w->status || w->verdict != AE_VERDICT_LOCK_IN) continue;
+    int d = w->direction > 0 ? 0 : 1;
+    r->lock_in_from[d] = fmin(r->lock_in_from[d], w->value);
+    r->lock_in_to[d] = fmax(r->lock_in_to[d], w->value); /* fmin/fmax skip the NaN */
   }
 }
 
@@ -312,6 +341,7 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
   }
   if (!rc) {
     find_hysteresis(r, v);
+    find_lock_in(r);
     r->wall_seconds = ae_clock_seconds() - t0;
   }
   if (c.out) {

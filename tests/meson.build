@@ -21,6 +21,7 @@ unit_tests = {
   'polar_io' : 'test_polar_io.c',
   'motion' : 'test_motion.c',
   'dynamic_stall' : 'test_dynamic_stall.c',
+  'viv' : 'test_viv.c',
 }
 # White-box: they link the static aesim_core and may include its internal headers (src/).
 internal_inc = include_directories('../src')
