@@ -21,6 +21,7 @@ aesim_sources = files(
   'parallel.c',
   'compare.c',
   'sweep.c',
+  'stats.c',
 )
 aesim_deps = [m_dep, thread_dep, sundials_dep, lapacke_dep, blas_dep, hdf5_dep]
 
