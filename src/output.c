@@ -354,6 +354,102 @@ int ae_output_run_finish(ae_output *o, const ae_run_result *res, const ae_events
   return rc;
 }
 
+/* ---------------------------------------------------------------- run statistics */
+
+static const ae_channel STATS_CHANNELS[] = {
+    {"samples", "-", "samples in the record (after the burn-in)"},
+    {"mean", "channel units", "mean"},
+    {"mean_se", "channel units", "standard error of the mean, sigma sqrt(2 T_I / T)"},
+    {"std", "channel units", "standard deviation (divisor n)"},
+    {"std_se", "channel units", "standard error of std, sigma sqrt(T_2 / T)"},
+    {"skewness", "-", "m3/m2^1.5"},
+    {"skewness_se", "-", "sqrt(6/N_e), N_e = T/(2 T_2) (Gaussian approximation)"},
+    {"kurtosis", "-", "m4/m2^2 (3 for Gaussian data)"},
+    {"kurtosis_se", "-", "sqrt(24/N_e) (Gaussian approximation)"},
+    {"min", "channel units", "smallest sample"},
+    {"max", "channel units", "largest sample"},
+    {"time_min", "s", "time of the smallest sample"},
+    {"time_max", "s", "time of the largest sample"},
+    {"integral_time", "s", "T_I = int rho dtau, from the batch means of one segment each"},
+    {"correlation_time", "s", "T_2 = int rho^2 dtau = int G^2 df / (4 sigma^4), from the PSD"},
+    {"independent_samples", "-", "N_e = T/(2 T_2)"},
+    {"psd_variance", "channel units^2", "integral of the Welch PSD (trapezoid), close to std^2"},
+};
+
+static void stats_row(const void *src, size_t i, double *row) {
+  const ae_stats_summary *r = ae_stats_result(src, i);
+  PUT_ROW(row, COUNT(STATS_CHANNELS), (double)r->n, r->mean, r->mean_se, r->std, r->std_se,
+          r->skewness, r->skewness_se, r->kurtosis, r->kurtosis_se, r->min, r->max, r->t_min,
+          r->t_max, r->integral_time, r->correlation_time, r->independent_samples,
+          r->psd_variance);
+}
+
+static const ae_channel CROSSING_CHANNELS[] = {
+    {"channel", "-", "index in /statistics/channels"},
+    {"level", "channel units", "the level"},
+    {"count", "-", "up-crossings x[k-1] < level <= x[k]"},
+    {"rate", "1/s", "count / record length"},
+    {"rate_se", "1/s", "sqrt(count) / record length (Poisson)"},
+};
+
+static void crossing_row(const void *src, size_t i, double *row) {
+  const ae_stats_crossing *c = ae_stats_crossing_at(src, i);
+  PUT_ROW(row, COUNT(CROSSING_CHANNELS), (double)c->channel, c->level, (double)c->count, c->rate,
+          c->rate_se);
+}
+
+static const char *stats_name_of(const void *src, size_t i) {
+  return ae_stats_channel(src, i)->name;
+}
+static const char *stats_units_of(const void *src, size_t i) {
+  return ae_stats_channel(src, i)->units;
+}
+
+int ae_output_run_statistics(ae_output *o, const ae_stats *st, ae_error *err) {
+  ae_h5 *h = o->h;
+  const ae_stats_config *c = ae_stats_get_config(st);
+  size_t nch = ae_stats_nchannels(st), nb = ae_stats_nbins(st);
+  const out_attr a[] = {
+      F64("burn_in", c->burn_in),
+      F64("sample_interval", c->dt),
+      I64("psd_segment", c->segment),
+      F64("frequency_resolution", ae_stats_frequency(st, 1)),
+      F64("record_length", ae_stats_record_length(st)),
+      I64("samples", ae_stats_samples(st)),
+      I64("dropped_samples", ae_stats_dropped(st)),
+      I64("segments", ae_stats_segments(st)),
+      I64("batches", ae_stats_batches(st)),
+      F64("psd_relative_se", ae_stats_psd_relative_se(st)),
+      STR("window", "hann"),
+  };
+  int rc = ae_h5_group(h, "/statistics", err);
+  if (!rc) rc = put_attrs(h, "/statistics", a, COUNT(a), err);
+  if (!rc)
+    rc = put_strings(h, "/statistics/channels", nch, stats_name_of, st,
+                     "channel of each row of summary and psd (the trajectory's, without time)",
+                     err);
+  if (!rc) rc = put_strings(h, "/statistics/units", nch, stats_units_of, st, "units of each channel", err);
+  if (!rc)
+    rc = put_table(h, "/statistics/summary", STATS_CHANNELS, COUNT(STATS_CHANNELS), nch,
+                   stats_row, st, err);
+  if (!rc)
+    rc = put_table(h, "/statistics/crossings", CROSSING_CHANNELS, COUNT(CROSSING_CHANNELS),
+                   ae_stats_ncrossings(st), crossing_row, st, err);
+  double *buf = rc ? NULL : malloc((nb + nch * nb) * sizeof *buf);
+  if (!rc && !buf) rc = nomem(err, "/statistics/psd");
+  if (!rc) {
+    for (size_t k = 0; k < nb; k++) buf[k] = ae_stats_frequency(st, k);
+    for (size_t i = 0; i < nch; i++) memcpy(buf + nb + i * nb, ae_stats_psd(st, i), nb * sizeof *buf);
+    const ae_channel fch = {"frequency", "Hz", "frequency of each PSD bin, k/(psd_segment dt)"};
+    const ae_channel pch = {"psd", "channel units^2/Hz",
+                            "one-sided Welch PSD G(f), one row per channel (Hann, 50 % overlap)"};
+    rc = put_vector(h, "/statistics", &fch, nb, buf, err);
+    if (!rc) rc = put_matrix(h, "/statistics", &pch, nch, nb, buf + nb, err);
+  }
+  free(buf);
+  return rc;
+}
+
 int ae_output_close(ae_output *o, const char *failure, ae_error *err) {
   int rc = close_file(o->h, failure, err);
   free(o);

@@ -17,6 +17,7 @@
 #include "aesim/model.h"
 #include "aesim/run.h"
 #include "aesim/scenario.h"
+#include "aesim/stats.h"
 #include "aesim/sweep.h"
 
 typedef struct ae_output ae_output;
@@ -30,6 +31,8 @@ int ae_output_run_sample(ae_output *o, const double *row, ae_error *err);
 /* The /run group (statistics, final state) and, if ev, the /events group. */
 int ae_output_run_finish(ae_output *o, const ae_run_result *res, const ae_events *ev,
                          ae_error *err);
+/* The /statistics group of a finished ae_stats record (docs/output.md). */
+int ae_output_run_statistics(ae_output *o, const ae_stats *st, ae_error *err);
 /* Close: complete, or (failure not NULL) status = "failed" with failure as the reason.
  * o is freed in all cases. */
 int ae_output_close(ae_output *o, const char *failure, ae_error *err);

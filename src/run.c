@@ -18,6 +18,7 @@ typedef struct sampler {
   double *row;
   size_t n_states, n_out;
   ae_run_result *res;
+  ae_stats *stats; /* NULL: no statistics */
 } sampler;
 
 static int sample(void *user, double t, const double *y, ae_error *err) {
@@ -34,6 +35,7 @@ static int sample(void *user, double t, const double *y, ae_error *err) {
   s->res->peak_abs_theta = s->res->peak_abs[AE_DOF_PITCH];
   s->res->n_samples++;
   s->res->t_reached = t;
+  if (s->stats && (rc = ae_stats_add(s->stats, t, s->row + 1, err))) return rc;
   return ae_output_run_sample(s->out, s->row, err);
 }
 
@@ -45,6 +47,45 @@ static void copy_events(ae_run_result *res, const ae_events *ev) {
   res->frequency_hz = e->frequency_hz;
   res->amplitude_x = e->amplitude_x;
   res->amplitude_theta = e->amplitude_theta;
+}
+
+/* The statistics of the trajectory's channels after time: the states, then the derived
+ * outputs (the order of a /trajectory row). */
+static int stats_create(const ae_scenario *s, const ae_model *m, ae_stats **out, ae_error *err) {
+  const ae_params *p = ae_scenario_params(s);
+  size_t n = ae_model_nstates(m), n_out = ae_model_noutputs(m);
+  ae_channel *ch = calloc(n + n_out, sizeof *ch);
+  if (!ch) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  for (size_t i = 0; i < n; i++)
+    ch[i] = (ae_channel){ae_model_state_name(m, i), ae_model_state_units(m, i), ""};
+  for (size_t i = 0; i < n_out; i++) ch[n + i] = *ae_model_output_channel(m, i);
+  ae_stats_config c = {.dt = p->output_interval, .burn_in = p->stats_burn_in,
+                       .segment = (size_t)p->stats_psd_segment};
+  char msg[512];
+  int rc = ae_stats_parse_levels(p->stats_levels, c.levels, &c.n_level_sets, msg, sizeof msg);
+  if (rc) rc = ae_error_set(err, AE_ERR_INPUT, ae_scenario_path(s), 0, "statistics.levels", "%s", msg);
+  if (!rc) {
+    rc = ae_stats_create(&c, ch, n + n_out, out, err);
+    /* A channel that is not in the record: the error is about the scenario's key. */
+    if (rc && err && !err->file[0]) snprintf(err->file, sizeof err->file, "%s", ae_scenario_path(s));
+  }
+  free(ch);
+  return rc;
+}
+
+static void copy_stats(ae_run_result *res, const ae_stats *st) {
+  res->have_stats = 1;
+  size_t nch = ae_stats_nchannels(st);
+  res->n_stats = nch < AE_RUN_STATS_MAX ? nch : AE_RUN_STATS_MAX;
+  for (size_t i = 0; i < res->n_stats; i++) {
+    snprintf(res->stats_name[i], sizeof res->stats_name[i], "%s", ae_stats_channel(st, i)->name);
+    res->statistics[i] = *ae_stats_result(st, i);
+  }
+  res->n_crossings = ae_stats_ncrossings(st);
+  for (size_t i = 0; i < res->n_crossings; i++) res->crossings[i] = *ae_stats_crossing_at(st, i);
+  res->stats_record_length = ae_stats_record_length(st);
+  res->stats_segments = ae_stats_segments(st);
+  res->stats_psd_relative_se = ae_stats_psd_relative_se(st);
 }
 
 int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae_error *err) {
@@ -74,6 +115,8 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   if (!rc) rc = ae_events_config_from_params(p, polar, AE_STOP_NEVER, &ecfg, err);
   ae_events *ev = NULL;
   if (!rc) rc = ae_events_create(m, &ecfg, y0, &ev, err);
+  ae_stats *st = NULL;
+  if (!rc && p->stats_enabled == 1) rc = stats_create(s, m, &st, err);
   if (rc) goto done;
   res->n_states = n;
   snprintf(res->aero_model, sizeof res->aero_model, "%s", ae_model_aero_name(m));
@@ -84,7 +127,8 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   /* The /trajectory rows are sample()'s: time, the states, the derived outputs. */
   rc = ae_output_run_open(path, s, m, polar, &out, err);
   if (rc) goto done;
-  sampler smp = {.model = m, .out = out, .row = row, .n_states = n, .n_out = n_out, .res = res};
+  sampler smp = {.model = m, .out = out, .row = row, .n_states = n, .n_out = n_out, .res = res,
+                 .stats = st};
   ae_sim_observer inner = {.user = &smp, .sample = sample}, obs;
   ae_events_observer(ev, &inner, &obs);
   ae_sim_options o;
@@ -103,6 +147,11 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   copy_events(res, ev);
   ae_error foot_err;
   int foot_rc = ae_output_run_finish(out, res, ev, &foot_err);
+  if (st) {
+    ae_stats_finish(st, NULL);
+    copy_stats(res, st);
+    if (!foot_rc) foot_rc = ae_output_run_statistics(out, st, &foot_err);
+  }
   if (run_rc == AE_OK && foot_rc == AE_OK) {
     rc = ae_output_close(out, NULL, err);
   } else {
@@ -117,6 +166,7 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   snprintf(res->output_path, sizeof res->output_path, "%s", path);
 done:
   ae_events_free(ev);
+  ae_stats_free(st);
   res->status = rc;
   if (!res->wall_seconds) res->wall_seconds = ae_clock_seconds() - t0;
   free(buf);

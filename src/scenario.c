@@ -6,6 +6,7 @@
  * grammar: '[section]' lines, 'key = value' lines, blank lines, and comments starting with
  * '#' or ';' (at the start of a line or after whitespace in a value). */
 #include "aesim/scenario.h"
+#include "aesim/stats.h"
 
 #include "aero.h"
 
@@ -69,6 +70,8 @@ static const char *const spectrum_choices[] = {"dryden", "von_karman", NULL};
 /* Same order as ae_stop_rule / ae_alpha_limit (events.h). */
 static const char *const stop_choices[] = {"auto", "never", "sign", "steady", NULL};
 static const char *const alpha_limit_choices[] = {"auto", "polar", "none", NULL};
+/* [statistics] enabled: same order as the values of ae_params.stats_enabled. */
+static const char *const stats_choices[] = {"auto", "yes", "no", NULL};
 
 #define P(field) offsetof(ae_params, field)
 #define NUM(sec, key, field, def, units, flags, meaning) \
@@ -271,6 +274,23 @@ static const key_def KEYS[] = {
     NUM("events", "rest_fraction", ev_rest_fraction, "0.01", "-", KF_POS,
         "stop = steady: a decaying run is final once its amplitude is below this fraction of "
         "its largest (< 1)"),
+    /* [statistics] (stats.h; docs/models.md "Statistics of a run") */
+    CHOICE("statistics", "enabled", stats_enabled, "auto", stats_choices,
+           "statistics of the run's channels (mean, std, skewness, kurtosis, extremes, Welch "
+           "PSD, up-crossings, each with its standard error) in /statistics and the JSON "
+           "summary: yes, no, or auto (yes for turbulence or when another [statistics] key is "
+           "given)"),
+    NUM("statistics", "burn_in", stats_burn_in, "0", "s", KF_NONNEG,
+        "samples before this time are left out of the statistics (the start-up transient); "
+        "must be < run.t_end"),
+    {"statistics", "psd_segment", KK_INT, P(stats_psd_segment), "1024", "-",
+     "Welch segment length in samples (a power of two >= 16): frequency resolution "
+     "1/(psd_segment*output_interval), 50 % overlap, Hann window; also the batch length of "
+     "the correlation-time estimate", KF_POS, NULL, 0},
+    {"statistics", "levels", KK_PATH, P(stats_levels), "", "channel units",
+     "levels whose up-crossings are counted, 'CHANNEL: a, b, ...; CHANNEL: ...' (absolute "
+     "values in the channel's units, at most 8 channels of 8 levels), e.g. 'theta: 0.01, "
+     "0.02; x: 0.005'", 0, NULL, sizeof(((ae_params *)0)->stats_levels)},
     /* [output] */
     {"output", "path", KK_PATH, P(output_path), NULL, "-",
      "HDF5 result file (relative to the working directory); default NAME.h5 with NAME the "
@@ -1284,6 +1304,30 @@ static int resolve_gust(ae_scenario *s, ae_error *err) {
   return AE_OK;
 }
 
+/* [statistics]: auto resolved; the segment a power of two; the burn-in inside the run; the
+ * levels' syntax (their channels are checked against the model when the run starts). */
+static int resolve_statistics(ae_scenario *s, ae_error *err) {
+  ae_params *p = &s->p;
+  const char *S = "statistics";
+  if (p->stats_enabled == 0)
+    p->stats_enabled = p->gust_type == AE_GUST_TURBULENCE || given(s, S, "burn_in") ||
+                               given(s, S, "psd_segment") || given(s, S, "levels")
+                           ? 1 : 2;
+  long n = p->stats_psd_segment;
+  if (n < 16 || (n & (n - 1)))
+    return key_error(s, err, S, "psd_segment", "psd_segment = %ld: expected a power of two >= 16",
+                     n);
+  if (p->stats_enabled == 1 && !(p->stats_burn_in < p->t_end))
+    return key_error(s, err, S, "burn_in", "burn_in = %g s leaves nothing of the run "
+                     "(t_end = %g s): expected burn_in < t_end", p->stats_burn_in, p->t_end);
+  ae_stats_levels lv[AE_STATS_MAX_LEVEL_CHANNELS];
+  size_t nl;
+  char msg[512];
+  if (ae_stats_parse_levels(p->stats_levels, lv, &nl, msg, sizeof msg))
+    return key_error(s, err, S, "levels", "%s", msg);
+  return AE_OK;
+}
+
 static int resolve(ae_scenario *s, ae_error *err) {
   alt_values alt;
   int rc = apply_defaults_and_entries(s, &alt, err);
@@ -1303,6 +1347,7 @@ static int resolve(ae_scenario *s, ae_error *err) {
   if ((rc = require(s, err, "run", "t_end", "the simulated time (s)"))) return rc;
   if (!given(s, "run", "output_interval")) s->p.output_interval = s->p.t_end / 2000.0;
   if (!given(s, "output", "path")) snprintf(s->p.output_path, sizeof s->p.output_path, "%s.h5", s->name);
+  if ((rc = resolve_statistics(s, err))) return rc;
   return ae_scenario_check(s, err);
 }
 

@@ -9,15 +9,24 @@
  *    error √((1+2c²)/K) within 10 %, up-crossings of 1σ at the rate Φ(1)(1−Φ(1)) per sample;
  *  - an AR(1) sequence x_k = φ x_{k−1} + e_k: T_I = Δt/2 (1+φ)/(1−φ) and
  *    T_2 = Δt/2 (1+φ²)/(1−φ²) (ρ_k = φ^k in the discrete sums Σρ_k and Σρ_k²);
- *  - the levels key's parser and its refusals. */
+ *  - the levels key's parser and its refusals;
+ *  - a run in turbulence: the /statistics of its file and of its result equal the statistics
+ *    recomputed here by brute force from the file's /trajectory (two-pass mean and moments,
+ *    extremes, crossings) to round-off; the [statistics] keys' refusals name file, line, key. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <hdf5.h>
+#include <unistd.h>
+
+#include "aesim/run.h"
+#include "aesim/scenario.h"
 #include "aesim/stats.h"
 #include "check.h"
+#include "fixture.h"
 
 /* splitmix64 + Box–Muller: a seeded standard normal sequence for the tests. */
 static uint64_t sm_state;
@@ -224,11 +233,126 @@ static void refusals(void) {
         "levels of an unknown channel refused, naming it");
 }
 
+static double *read_doubles(hid_t f, const char *path, size_t *n) {
+  hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
+  if (d < 0) return NULL;
+  hid_t sp = H5Dget_space(d);
+  hsize_t dims[2] = {0, 1};
+  int rank = H5Sget_simple_extent_dims(sp, dims, NULL);
+  *n = (size_t)dims[0] * (rank == 2 ? (size_t)dims[1] : 1);
+  double *v = malloc((*n + 1) * sizeof *v);
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
+  H5Sclose(sp);
+  H5Dclose(d);
+  return v;
+}
+
+static const char *TURB =
+    "[structure]\nm = 6\nJ = 0.06\nx_cg = 0.03\nk_x = 947.482\nk_theta = 59.2176\n"
+    "zeta_x = 0.01\nzeta_theta = 0.01\n[geometry]\nchord = 0.3\nelastic_axis = 0.35\n"
+    "[flow]\nU = 10\n[polar]\nmodel = linear\ncl_alpha = 6.0\n"
+    "[gust]\ntype = turbulence\nsigma_w = 0.3\nlength_scale_w = 20\nf_max = 20\n"
+    "harmonics = 200\n[run]\nt_end = 30\noutput_interval = 0.01\n"
+    "[statistics]\nburn_in = 2.5\npsd_segment = 256\nlevels = theta: 0.001, -0.002; x: 0.003\n";
+
+static void run_record(void) {
+  char dir[] = "/tmp/aesim_test_stats_XXXXXX", out[600];
+  if (!mkdtemp(dir)) return;
+  snprintf(out, sizeof out, "%s/turb.h5", dir);
+  built b = build(TURB, NULL, 0);
+  ae_run_result *res = malloc(sizeof *res);
+  ae_error err;
+  CHECK(ae_run(b.s, out, res, &err) == 0 && res->have_stats, "run in turbulence with statistics");
+  hid_t f = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
+  size_t nt, nth, nx, nstd, nmean, ncount;
+  double *t = read_doubles(f, "/trajectory/time", &nt);
+  double *th = read_doubles(f, "/trajectory/theta", &nth);
+  double *x = read_doubles(f, "/trajectory/x", &nx);
+  double *std = read_doubles(f, "/statistics/summary/std", &nstd);
+  double *mean = read_doubles(f, "/statistics/summary/mean", &nmean);
+  double *count = read_doubles(f, "/statistics/crossings/count", &ncount);
+  CHECK(t && th && x && std && mean && count && ncount == 3, "file has /statistics");
+  if (t && th && x && std && mean && count && ncount == 3) {
+    /* two-pass reference over t >= burn_in */
+    double s1 = 0, s2 = 0, s3 = 0, s4 = 0, mx = -1e300, n = 0;
+    long c1 = 0, c2 = 0, c3 = 0;
+    size_t k0 = 0;
+    while (t[k0] < 2.5 - 1e-9) k0++;
+    for (size_t k = k0; k < nt; k++) s1 += th[k], n++;
+    double m = s1 / n;
+    for (size_t k = k0; k < nt; k++) {
+      double d = th[k] - m;
+      s2 += d * d, s3 += d * d * d, s4 += d * d * d * d;
+      mx = fmax(mx, th[k]);
+      if (k > k0) {
+        if (th[k - 1] < 0.001 && th[k] >= 0.001) c1++;
+        if (th[k - 1] < -0.002 && th[k] >= -0.002) c2++;
+        if (x[k - 1] < 0.003 && x[k] >= 0.003) c3++;
+      }
+    }
+    double sd = sqrt(s2 / n);
+    const ae_stats_summary *r = &res->statistics[1];
+    CHECK(!strcmp(res->stats_name[1], "theta") && r->n == (size_t)n, "theta: samples after burn-in");
+    printf("info theta: %zu samples, std %.6g rad, %ld and %ld up-crossings\n", r->n, sd, c1, c2);
+    CHECK_CLOSE(r->mean, m, 1e-9, 1e-15, "theta mean = two-pass mean of the file's trajectory");
+    CHECK_CLOSE(r->std, sd, 1e-9, 0, "theta std = two-pass std");
+    CHECK_CLOSE(std[1], sd, 1e-9, 0, "file /statistics/summary/std[theta] = two-pass std");
+    CHECK_CLOSE(mean[0], res->statistics[0].mean, 1e-15, 0, "file mean[x] = result's");
+    CHECK_CLOSE(r->skewness, sqrt(n) * s3 / pow(s2, 1.5), 1e-8, 1e-12, "theta skewness = two-pass");
+    CHECK_CLOSE(r->kurtosis, n * s4 / (s2 * s2), 1e-8, 0, "theta kurtosis = two-pass");
+    CHECK_CLOSE(r->max, mx, 0, 0, "theta max");
+    CHECK(count[0] == (double)c1 && count[1] == (double)c2 && count[2] == (double)c3 &&
+              c1 > 10 && c3 > 5,
+          "up-crossing counts in the file = brute-force counts from the trajectory");
+    CHECK(res->n_crossings == 3 && res->crossings[2].count == c3, "result's crossings");
+  }
+  free(t), free(th), free(x), free(std), free(mean), free(count);
+  if (f >= 0) H5Fclose(f);
+  unlink(out);
+  rmdir(dir);
+  free(res);
+  unbuild(&b);
+}
+
+static void scenario_refusals(void) {
+  static const struct {
+    const char *set, *key, *what;
+  } bad[] = {
+      {"statistics.psd_segment=100", "statistics.psd_segment", "power of two"},
+      {"statistics.burn_in=30", "statistics.burn_in", "burn_in < t_end"},
+      {"statistics.levels=theta 0.1", "statistics.levels", "colon"},
+      {"statistics.enabled=maybe", "statistics.enabled", "not one of"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    ae_scenario *s = NULL;
+    ae_error err;
+    int rc = ae_scenario_parse("t.ini", TURB, ".", &bad[i].set, 1, &s, &err);
+    char what[1400];
+    snprintf(what, sizeof what, "refused: %s (%s: %s)", bad[i].set, err.key, err.msg);
+    CHECK(rc == AE_ERR_INPUT && !strcmp(err.key, bad[i].key) && strstr(err.msg, bad[i].what), what);
+    ae_scenario_free(s);
+  }
+  /* A level on a channel the model does not have: refused when the run starts, before any
+   * file is written. */
+  const char *set = "statistics.levels=nosuch: 1";
+  built b = build(TURB, &set, 1);
+  ae_run_result *res = malloc(sizeof *res);
+  ae_error err;
+  int rc = ae_run(b.s, "/tmp/aesim_test_stats_never.h5", res, &err);
+  CHECK(rc == AE_ERR_INPUT && !strcmp(err.key, "statistics.levels") && strstr(err.msg, "nosuch") &&
+            access("/tmp/aesim_test_stats_never.h5", F_OK) != 0,
+        "levels of an unknown channel: refused naming the key, nothing written");
+  free(res);
+  unbuild(&b);
+}
+
 int main(void) {
   sines();
   single_sine_crossings();
   white();
   ar1();
   refusals();
+  run_record();
+  scenario_refusals();
   return check_done();
 }

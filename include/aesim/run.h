@@ -15,6 +15,9 @@
 #include "aesim/events.h"
 #include "aesim/scenario.h"
 #include "aesim/simulate.h"
+#include "aesim/stats.h"
+
+#define AE_RUN_STATS_MAX 128
 
 typedef struct ae_run_result {
   int status;             /* AE_OK or the failure's code */
@@ -37,6 +40,19 @@ typedef struct ae_run_result {
   ae_verdict verdict;
   double growth_rate, frequency_hz, amplitude_x, amplitude_theta;
   ae_events_summary events;
+  /* The statistics of the run (stats.h) when [statistics] is enabled (have_stats = 1): the
+   * summary of the first AE_RUN_STATS_MAX channels of the trajectory after time (the states,
+   * then the derived outputs; the file's /statistics has every channel), the up-crossing
+   * counts, and the record they came from. */
+  int have_stats;
+  size_t n_stats;
+  char stats_name[AE_RUN_STATS_MAX][32];
+  ae_stats_summary statistics[AE_RUN_STATS_MAX];
+  size_t n_crossings;
+  ae_stats_crossing crossings[AE_STATS_MAX_LEVEL_CHANNELS * AE_STATS_MAX_LEVELS];
+  double stats_record_length;  /* s */
+  size_t stats_segments;       /* Welch segments averaged */
+  double stats_psd_relative_se;
 } ae_run_result;
 
 /* Run s; output_path (may be NULL) overrides [output] path. Returns 0 or the code of the

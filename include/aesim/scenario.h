@@ -157,6 +157,12 @@ typedef struct ae_params {
   double ev_growth_tol;        /* relative precision of a settled growth rate */
   double ev_divergence_factor; /* runaway beyond this many reference swings: divergence */
   double ev_rest_fraction;     /* stop = steady: decayed below this fraction of the largest */
+  /* [statistics] (stats.h, docs/models.md "Statistics of a run"): stats_enabled 0 auto
+   * (resolved: on for turbulence or when a [statistics] key is given), 1 yes, 2 no. */
+  int stats_enabled;           /* resolved to 1 (compute) or 2 (not) */
+  double stats_burn_in;        /* s */
+  long stats_psd_segment;      /* Welch segment, samples (power of two) */
+  char stats_levels[1024];     /* "CHANNEL: level, ...; CHANNEL: ..." (ae_stats_parse_levels) */
 } ae_params;
 
 typedef struct ae_scenario ae_scenario;

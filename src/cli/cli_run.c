@@ -58,6 +58,45 @@ static void print_events_json(json_writer *w, const ae_run_result *r) {
   json_string(w, "evidence", e->evidence);
 }
 
+/* The run's statistics (docs/output.md "/statistics"): per channel, then the up-crossings. */
+static void print_stats_json(json_writer *w, const ae_run_result *r) {
+  json_begin_object(w, "statistics");
+  json_number(w, "record_length", r->stats_record_length);
+  json_int(w, "psd_segments", (long)r->stats_segments);
+  json_number(w, "psd_relative_se", r->stats_psd_relative_se);
+  json_begin_object(w, "channels");
+  for (size_t i = 0; i < r->n_stats; i++) {
+    const ae_stats_summary *c = &r->statistics[i];
+    json_begin_object(w, r->stats_name[i]);
+    json_number(w, "mean", c->mean);
+    json_number(w, "mean_se", c->mean_se);
+    json_number(w, "std", c->std);
+    json_number(w, "std_se", c->std_se);
+    json_number(w, "skewness", c->skewness);
+    json_number(w, "skewness_se", c->skewness_se);
+    json_number(w, "kurtosis", c->kurtosis);
+    json_number(w, "kurtosis_se", c->kurtosis_se);
+    json_number(w, "min", c->min);
+    json_number(w, "max", c->max);
+    json_number(w, "integral_time", c->integral_time);
+    json_end_object(w);
+  }
+  json_end_object(w);
+  json_begin_array(w, "crossings");
+  for (size_t i = 0; i < r->n_crossings; i++) {
+    const ae_stats_crossing *c = &r->crossings[i];
+    json_begin_object(w, NULL);
+    json_string(w, "channel", c->channel < r->n_stats ? r->stats_name[c->channel] : "");
+    json_number(w, "level", c->level);
+    json_int(w, "count", c->count);
+    json_number(w, "rate", c->rate);
+    json_number(w, "rate_se", c->rate_se);
+    json_end_object(w);
+  }
+  json_end_array(w);
+  json_end_object(w);
+}
+
 static void print_run_json(const ae_scenario *s, const char *scenario_path, const ae_run_result *r,
                            const ae_error *err) {
   json_writer w = {.f = stdout};
@@ -84,6 +123,7 @@ static void print_run_json(const ae_scenario *s, const char *scenario_path, cons
   json_int(&w, "rhs_evals", r->stats.rhs_evals + r->stats.lin_rhs_evals);
   json_int(&w, "jac_evals", r->stats.jac_evals);
   print_events_json(&w, r);
+  if (r->have_stats) print_stats_json(&w, r);
   json_number(&w, "wall_seconds", r->wall_seconds);
   if (r->output_path[0]) json_string(&w, "output", r->output_path);
   else json_null(&w, "output");
