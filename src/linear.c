@@ -17,16 +17,17 @@ void ae_linear_active_states(const ae_model *m, size_t *idx, size_t *n) {
 static double step_for(double yj) { return 1e-5 * fmax(fabs(yj), 1e-2); }
 
 /* Central difference of column c with step h into col[0..n-1] (active rows). */
-static int central_column(const ae_model *m, double t, const double *y, size_t c, double h,
-                          const size_t *idx, size_t n, double *work, double *col, ae_error *err) {
+static int central_column(const ae_model *m, double t, const double *y, const double *gust,
+                          size_t c, double h, const size_t *idx, size_t n, double *work,
+                          double *col, ae_error *err) {
   size_t N = ae_model_nstates(m);
   double *yp = work, *fp = work + N, *fm = work + 2 * N;
   memcpy(yp, y, N * sizeof *yp);
   yp[c] = y[c] + h;
-  int rc = ae_model_rhs(m, t, yp, fp, err);
+  int rc = ae_model_rhs_gust(m, t, yp, gust, fp, err);
   if (rc) return rc;
   yp[c] = y[c] - h;
-  rc = ae_model_rhs(m, t, yp, fm, err);
+  rc = ae_model_rhs_gust(m, t, yp, gust, fm, err);
   if (rc) return rc;
   for (size_t i = 0; i < n; i++) col[i] = (fp[idx[i]] - fm[idx[i]]) / (2.0 * h);
   return AE_OK;
@@ -39,20 +40,25 @@ static int central_column(const ae_model *m, double t, const double *y, size_t c
 int ae_linear_jacobian(const ae_model *m, double t, const double *y, double *A, ae_error *err) {
   size_t N = ae_model_nstates(m), n;
   size_t *idx = malloc(N * sizeof *idx);
-  double *work = malloc((3 * N + 2 * N) * sizeof *work);
-  if (!idx || !work) {
-    free(idx);
-    free(work);
-    return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
-  }
-  double *d1 = work + 3 * N, *d2 = d1 + N;
+  if (!idx) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   ae_linear_active_states(m, idx, &n);
+  int rc = ae_linear_jacobian_states(m, t, y, NULL, idx, n, A, err);
+  free(idx);
+  return rc;
+}
+
+int ae_linear_jacobian_states(const ae_model *m, double t, const double *y, const double *gust,
+                              const size_t *idx, size_t n, double *A, ae_error *err) {
+  size_t N = ae_model_nstates(m);
+  double *work = malloc((3 * N + 2 * N) * sizeof *work);
+  if (!work) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  double *d1 = work + 3 * N, *d2 = d1 + N;
   int rc = AE_OK;
   for (size_t j = 0; j < n && !rc; j++) {
     double h = step_for(y[idx[j]]);
     for (int attempt = 0; attempt < 3 && !rc; attempt++, h *= 0.1) {
-      rc = central_column(m, t, y, idx[j], h, idx, n, work, d1, err);
-      if (!rc) rc = central_column(m, t, y, idx[j], 0.5 * h, idx, n, work, d2, err);
+      rc = central_column(m, t, y, gust, idx[j], h, idx, n, work, d1, err);
+      if (!rc) rc = central_column(m, t, y, gust, idx[j], 0.5 * h, idx, n, work, d2, err);
       if (rc) break;
       double diff = 0, size = 0;
       for (size_t i = 0; i < n; i++) {
@@ -63,7 +69,6 @@ int ae_linear_jacobian(const ae_model *m, double t, const double *y, double *A, 
       if (diff <= 1e-6 * size + 1e-300) break;
     }
   }
-  free(idx);
   free(work);
   return rc;
 }
@@ -113,6 +118,10 @@ static int solve(double *A, double *b, size_t n) {
 }
 
 int ae_linear_equilibrium(const ae_model *m, double *y, ae_error *err) {
+  return ae_linear_equilibrium_gust(m, NULL, y, err);
+}
+
+int ae_linear_equilibrium_gust(const ae_model *m, const double *gust, double *y, ae_error *err) {
   size_t N = ae_model_nstates(m), n;
   size_t *idx = malloc(N * sizeof *idx);
   double *f = malloc(N * sizeof *f), *ytry = malloc(N * sizeof *ytry), *ftry = malloc(N * sizeof *ftry);
@@ -122,12 +131,12 @@ int ae_linear_equilibrium(const ae_model *m, double *y, ae_error *err) {
     return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
   ae_linear_active_states(m, idx, &n);
-  int rc = ae_model_rhs(m, 0.0, y, f, err);
+  int rc = ae_model_rhs_gust(m, 0.0, y, gust, f, err);
   double norm = 0;
   for (size_t i = 0; i < n; i++) norm = fmax(norm, fabs(f[idx[i]]));
   int converged = norm < 1e-13;
   for (int it = 0; !rc && !converged && it < 100; it++) {
-    rc = ae_linear_jacobian(m, 0.0, y, A, err);
+    rc = ae_linear_jacobian_states(m, 0.0, y, gust, idx, n, A, err);
     if (rc) break;
     for (size_t i = 0; i < n; i++) dx[i] = -f[idx[i]];
     if (solve(A, dx, n)) {
@@ -142,7 +151,7 @@ int ae_linear_equilibrium(const ae_model *m, double *y, ae_error *err) {
       memcpy(ytry, y, N * sizeof *y);
       for (size_t i = 0; i < n; i++) ytry[idx[i]] += lambda * dx[i];
       ae_error e;
-      if (ae_model_rhs(m, 0.0, ytry, ftry, &e)) continue;
+      if (ae_model_rhs_gust(m, 0.0, ytry, gust, ftry, &e)) continue;
       ntry = 0;
       for (size_t i = 0; i < n; i++) ntry = fmax(ntry, fabs(ftry[idx[i]]));
       if (ntry < norm) break;

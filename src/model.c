@@ -167,7 +167,8 @@ const char *ae_model_state_units(const ae_model *m, size_t i) {
 
 /* The rigid-body motion the aero model sees (0 for a dof the model does not carry). Heave
  * and pitch are always in the dof table (structure.h); sway only when it moves. */
-static void aero_input(const ae_model *m, double t, const double *y, ae_aero_in *in) {
+static void aero_input(const ae_model *m, double t, const double *y, const double *gust,
+                       ae_aero_in *in) {
   const ae_structure *st = &m->st;
   const ae_dof *x = &st->dof[st->index[AE_DOF_HEAVE]], *th = &st->dof[st->index[AE_DOF_PITCH]];
   int iy = st->index[AE_DOF_SWAY];
@@ -179,7 +180,12 @@ static void aero_input(const ae_model *m, double t, const double *y, ae_aero_in 
   in->thetadot = y[th->qdot];
   in->ydot = iy >= 0 ? y[st->dof[iy].qdot] : 0.0;
   in->U = m->p.U;
-  ae_gust_velocity(m->gust, t, m->p.U, m->gust_station, &in->w_g, &in->u_g);
+  if (gust) {
+    in->w_g = gust[0];
+    in->u_g = gust[1];
+  } else {
+    ae_gust_velocity(m->gust, t, m->p.U, m->gust_station, &in->w_g, &in->u_g);
+  }
   in->z = y + m->aero0;
 }
 
@@ -192,7 +198,7 @@ int ae_model_initial_state(const ae_model *m, double *y0, ae_error *err) {
     y0[d->qdot] = m->p.qdot0[d->kind];
   }
   ae_aero_in in;
-  aero_input(m, 0.0, y0, &in);
+  aero_input(m, 0.0, y0, NULL, &in);
   m->aero->initial(m->aero_self, &in, y0 + m->aero0);
   return AE_OK;
 }
@@ -210,10 +216,10 @@ typedef struct eval_result {
   double F_total[AE_MAX_DOFS]; /* by table index */
 } eval_result;
 
-static int evaluate(const ae_model *m, double t, const double *y, double *zdot,
-                    eval_result *r, ae_error *err) {
+static int evaluate(const ae_model *m, double t, const double *y, const double *gust,
+                    double *zdot, eval_result *r, ae_error *err) {
   const ae_structure *st = &m->st;
-  aero_input(m, t, y, &r->in);
+  aero_input(m, t, y, gust, &r->in);
   int rc = m->aero->eval(m->aero_self, &r->in, &r->aero, zdot, err);
   if (rc) return rc;
   double damping[AE_MAX_DOFS], spring[AE_MAX_DOFS], f[AE_MAX_DOFS];
@@ -237,8 +243,13 @@ static int evaluate(const ae_model *m, double t, const double *y, double *zdot,
 }
 
 int ae_model_rhs(const ae_model *m, double t, const double *y, double *ydot, ae_error *err) {
+  return ae_model_rhs_gust(m, t, y, NULL, ydot, err);
+}
+
+int ae_model_rhs_gust(const ae_model *m, double t, const double *y, const double *gust,
+                      double *ydot, ae_error *err) {
   eval_result r;
-  int rc = evaluate(m, t, y, ydot + m->aero0, &r, err);
+  int rc = evaluate(m, t, y, gust, ydot + m->aero0, &r, err);
   if (rc) return rc;
   const ae_structure *st = &m->st;
   double work = 0;
@@ -261,11 +272,16 @@ const ae_channel *ae_model_output_channel(const ae_model *m, size_t i) {
 }
 
 int ae_model_outputs(const ae_model *m, double t, const double *y, double *out, ae_error *err) {
+  return ae_model_outputs_gust(m, t, y, NULL, out, err);
+}
+
+int ae_model_outputs_gust(const ae_model *m, double t, const double *y, const double *gust,
+                          double *out, ae_error *err) {
   double zbuf[32];
   double *zd = m->n_aero <= COUNT(zbuf) ? zbuf : malloc(m->n_aero * sizeof *zd);
   if (!zd) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   eval_result r;
-  int rc = evaluate(m, t, y, zd, &r, err);
+  int rc = evaluate(m, t, y, gust, zd, &r, err);
   if (zd != zbuf) free(zd);
   if (rc) return rc;
   const ae_structure *st = &m->st;

@@ -23,11 +23,22 @@ AE_API void ae_linear_active_states(const ae_model *m, size_t *idx, size_t *n);
 AE_API int ae_linear_jacobian(const ae_model *m, double t, const double *y, double *A,
                               ae_error *err);
 
+/* The same over the states idx[0..n-1] (any subset of the state vector, e.g. the active
+ * states and the gust-driven aerodynamic states), with the gust given as in
+ * ae_model_rhs_gust (NULL: the model's own); A is n×n row-major. */
+AE_API int ae_linear_jacobian_states(const ae_model *m, double t, const double *y,
+                                     const double *gust, const size_t *idx, size_t n, double *A,
+                                     ae_error *err);
+
 /* Static equilibrium: the full state y with f(y) = 0 on the active states, by damped Newton
  * from the guess in y (pass the scenario's initial state or zeros). Returns AE_ERR_NOT_FOUND
  * when Newton does not converge (e.g. past static divergence, where no equilibrium near
  * the guess exists) with the residual in the message. */
 AE_API int ae_linear_equilibrium(const ae_model *m, double *y, ae_error *err);
+
+/* The same in a given steady gust {w_g, u_g} (NULL: the model's own gust at t = 0). */
+AE_API int ae_linear_equilibrium_gust(const ae_model *m, const double *gust, double *y,
+                                      ae_error *err);
 
 /* Eigenvalues (and right eigenvectors, columns of V, may be NULL) of the real n×n row-major
  * A, with LAPACKE_dgeev. */

@@ -113,11 +113,22 @@ AE_API int ae_model_initial_state(const ae_model *m, double *y0, ae_error *err);
 AE_API int ae_model_rhs(const ae_model *m, double t, const double *y, double *ydot,
                         ae_error *err);
 
+/* The same RHS with the gust at the model's gust station given, gust = {w_g, u_g} (m/s),
+ * instead of the model's own gust at t (NULL: the model's own): the linear random analysis
+ * (random.h) linearises about the undisturbed flow and differentiates with respect to the
+ * gust, which enters only through the aerodynamic model. */
+AE_API int ae_model_rhs_gust(const ae_model *m, double t, const double *y, const double *gust,
+                             double *ydot, ae_error *err);
+
 /* Derived output channels (α, ψ, Vr, forces, coefficients, mechanical energy, ...). */
 AE_API size_t ae_model_noutputs(const ae_model *m);
 AE_API const ae_channel *ae_model_output_channel(const ae_model *m, size_t i);
 AE_API int ae_model_outputs(const ae_model *m, double t, const double *y, double *out,
                             ae_error *err);
+
+/* The outputs with the gust given, as ae_model_rhs_gust. */
+AE_API int ae_model_outputs_gust(const ae_model *m, double t, const double *y, const double *gust,
+                                 double *out, ae_error *err);
 
 /* Mechanical energy: kinetic ½ q̇ᵀM_s q̇ plus the potential of every spring (J/m). */
 AE_API double ae_model_mechanical_energy(const ae_model *m, const double *y);
