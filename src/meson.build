@@ -22,6 +22,7 @@ aesim_sources = files(
   'compare.c',
   'sweep.c',
   'stats.c',
+  'random.c',
 )
 aesim_deps = [m_dep, thread_dep, sundials_dep, lapacke_dep, blas_dep, hdf5_dep]
 

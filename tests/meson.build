@@ -19,6 +19,7 @@ unit_tests = {
   'gust' : 'test_gust.c',
   'structure' : 'test_structure.c',
   'stats' : 'test_stats.c',
+  'random' : 'test_random.c',
 }
 # White-box: they link the static aesim_core and may include its internal headers (src/).
 internal_inc = include_directories('../src')
@@ -42,7 +43,7 @@ test('plot', bash, args : [files('test_plot.sh'), aesim_exe, meson.project_sourc
   env : test_env, timeout : 120)
 
 # Every public header compiles on its own (built with the test programs).
-public_headers = ['api', 'channel', 'compare', 'error', 'events', 'gust', 'linear', 'model', 'output', 'polar', 'run', 'scenario', 'simulate', 'stats', 'sweep', 'theodorsen']
+public_headers = ['api', 'channel', 'compare', 'error', 'events', 'gust', 'linear', 'model', 'output', 'polar', 'random', 'run', 'scenario', 'simulate', 'stats', 'sweep', 'theodorsen']
 foreach h : public_headers
   hdr_src = configure_file(input : 'header_test.c.in', output : 'header_' + h + '.c',
     configuration : {'H' : h})
