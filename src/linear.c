@@ -124,13 +124,22 @@ int ae_linear_equilibrium(const ae_model *m, double *y, ae_error *err) {
 int ae_linear_equilibrium_gust(const ae_model *m, const double *gust, double *y, ae_error *err) {
   size_t N = ae_model_nstates(m), n;
   size_t *idx = malloc(N * sizeof *idx);
+  if (!idx) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  ae_linear_active_states(m, idx, &n);
+  int rc = ae_linear_equilibrium_states(m, gust, idx, n, y, err);
+  free(idx);
+  return rc;
+}
+
+int ae_linear_equilibrium_states(const ae_model *m, const double *gust, const size_t *idx,
+                                 size_t n, double *y, ae_error *err) {
+  size_t N = ae_model_nstates(m);
   double *f = malloc(N * sizeof *f), *ytry = malloc(N * sizeof *ytry), *ftry = malloc(N * sizeof *ftry);
   double *A = malloc(N * N * sizeof *A), *dx = malloc(N * sizeof *dx);
-  if (!idx || !f || !ytry || !ftry || !A || !dx) {
-    free(idx); free(f); free(ytry); free(ftry); free(A); free(dx);
+  if (!f || !ytry || !ftry || !A || !dx) {
+    free(f); free(ytry); free(ftry); free(A); free(dx);
     return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
-  ae_linear_active_states(m, idx, &n);
   int rc = ae_model_rhs_gust(m, 0.0, y, gust, f, err);
   double norm = 0;
   for (size_t i = 0; i < n; i++) norm = fmax(norm, fabs(f[idx[i]]));
@@ -168,6 +177,6 @@ int ae_linear_equilibrium_gust(const ae_model *m, const double *gust, double *y,
     rc = ae_error_set(err, AE_ERR_NOT_FOUND, NULL, 0, NULL,
                       "no static equilibrium found at U = %g m/s (Newton stalled with residual "
                       "%.3g); past static divergence there may be none", ae_model_params(m)->U, norm);
-  free(idx); free(f); free(ytry); free(ftry); free(A); free(dx);
+  free(f); free(ytry); free(ftry); free(A); free(dx);
   return rc;
 }

@@ -14,6 +14,7 @@
  * HDF5 serial is not thread-safe: the callers use this module from one thread only. */
 #include "aesim/output.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -833,4 +834,101 @@ int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err)
     snprintf(why, sizeof why, "%zu of %zu runs failed; the first (row %zu, value %.10g): %s", k,
              r->n_rows, first, r->rows[first].value, r->rows[first].error);
   return ae_output_close(o, k ? why : NULL, err);
+}
+
+/* ---------------------------------------------------------------- kind = random */
+
+static const ae_channel RANDOM_CHANNELS[] = {
+    {"mean", "output units", "value at the equilibrium in the undisturbed flow"},
+    {"std", "output units", "standard deviation, sqrt(c Sigma c^T) from the Lyapunov equation"},
+    {"std_frequency_domain", "output units", "sqrt of (1/pi) int_0^inf |H(i omega)|^2 d omega"},
+    {"std_rate", "output units/s", "standard deviation of the time derivative (inf: white-noise part)"},
+    {"nu0", "1/s", "Rice: up-crossing rate of the mean level, std_rate/(2 pi std)"},
+    {"peak_factor", "-", "Davenport: sqrt(2 ln nu0 T) + 0.5772/sqrt(2 ln nu0 T)"},
+    {"expected_max", "output units", "mean + peak_factor * std"},
+};
+
+static void random_row(const void *src, size_t i, double *row) {
+  const ae_random_output *o = ((const ae_random_result *)src)->out + i;
+  PUT_ROW(row, COUNT(RANDOM_CHANNELS), o->mean, o->std, o->std_freq, o->std_rate, o->nu0,
+          o->peak_factor, o->expected_max);
+}
+
+static const char *random_name_of(const void *src, size_t i) {
+  return ((const ae_random_result *)src)->out[i].name;
+}
+static const char *random_units_of(const void *src, size_t i) {
+  return ((const ae_random_result *)src)->out[i].units;
+}
+static const char *random_state_of(const void *src, size_t i) {
+  return ((const ae_random_result *)src)->state_name[i];
+}
+
+/* The predicted PSD on a log grid: NF frequencies from a hundredth of the slowest eigenvalue's
+ * |λ|/2π to ten times the fastest's. */
+enum { RANDOM_PSD_POINTS = 400 };
+
+int ae_output_random(const char *path, const ae_scenario *s, const ae_random_result *r,
+                     ae_error *err) {
+  const ae_params *p = ae_scenario_params(s);
+  const out_attr own[] = {
+      F64("U", p->U),
+      F64("chord", p->chord),
+      STR("spectrum", p->gust_spectrum == AE_SPECTRUM_DRYDEN ? "dryden" : "von_karman"),
+      F64("sigma_w", p->gust_sigma_w),
+      F64("sigma_u", p->gust_sigma_u),
+      F64("length_scale_w", p->gust_sigma_w > 0 ? p->gust_L_w : NAN),
+      F64("length_scale_u", p->gust_sigma_u > 0 ? p->gust_L_u : NAN),
+  };
+  ae_h5 *h = NULL;
+  int rc = open_file(path, "random", s, r->aero_model, r->polar, own, COUNT(own), &h, err);
+  if (rc) return rc;
+  const out_attr a[] = {
+      F64("duration", r->duration),
+      I64("model_states", r->n_model),
+      I64("filter_states", r->n_filter),
+      I64("noise_inputs", r->m),
+      STR("noise_convention", "unit intensity white noise, E[n(t) n(t+tau)] = delta(tau)"),
+  };
+  size_t n = r->n, m = r->m, no = r->n_out;
+  rc = ae_h5_group(h, "/random", err);
+  if (!rc) rc = put_attrs(h, "/random", a, COUNT(a), err);
+  if (!rc) rc = put_table(h, "/random/outputs", RANDOM_CHANNELS, COUNT(RANDOM_CHANNELS), no, random_row, r, err);
+  if (!rc) rc = put_strings(h, "/random/output_names", no, random_name_of, r, "name of each output row", err);
+  if (!rc) rc = put_strings(h, "/random/output_units", no, random_units_of, r, "units of each output", err);
+  if (!rc) rc = put_strings(h, "/random/state_names", n, random_state_of, r, "states of the augmented system", err);
+  const ae_channel chA = {"A", "1/s", "system matrix of the augmented linear system (model states, then filters)"};
+  const ae_channel chB = {"B", "-", "white-noise input matrix (one column per turbulence component)"};
+  const ae_channel chS = {"covariance", "state units^2", "stationary state covariance Sigma (Lyapunov)"};
+  const ae_channel chC = {"C", "-", "output map y = C x (rows: outputs)"};
+  if (!rc) rc = put_matrix(h, "/random", &chA, n, n, r->A, err);
+  if (!rc) rc = put_matrix(h, "/random", &chB, n, m, r->B, err);
+  if (!rc) rc = put_matrix(h, "/random", &chS, n, n, r->Sigma, err);
+  if (!rc) rc = put_matrix(h, "/random", &chC, no, n, r->C, err);
+  double *buf = rc ? NULL : malloc((RANDOM_PSD_POINTS * (no + 1)) * sizeof *buf);
+  double complex *lam = rc ? NULL : malloc(n * sizeof *lam);
+  if (!rc && (!buf || !lam)) rc = nomem(err, "/random/psd");
+  if (!rc) rc = ae_linear_eigen(r->A, n, lam, NULL, err);
+  if (!rc) {
+    double lo = INFINITY, hi = 0;
+    for (size_t k = 0; k < n; k++) lo = fmin(lo, cabs(lam[k])), hi = fmax(hi, cabs(lam[k]));
+    lo = lo / (2 * M_PI) / 100, hi = hi / (2 * M_PI) * 10;
+    for (size_t k = 0; k < RANDOM_PSD_POINTS; k++)
+      buf[k] = lo * pow(hi / lo, (double)k / (RANDOM_PSD_POINTS - 1));
+    for (size_t i = 0; i < no; i++)
+      for (size_t k = 0; k < RANDOM_PSD_POINTS; k++)
+        buf[RANDOM_PSD_POINTS * (1 + i) + k] = ae_random_output_psd(r, i, buf[k]);
+    const ae_channel fch = {"psd_frequency", "Hz", "frequencies of the predicted PSD (log grid)"};
+    const ae_channel pch = {"psd", "output units^2/Hz",
+                            "predicted one-sided PSD G(f) = 2 |H(i 2 pi f)|^2, one row per output"};
+    rc = put_vector(h, "/random", &fch, RANDOM_PSD_POINTS, buf, err);
+    if (!rc) rc = put_matrix(h, "/random", &pch, no, RANDOM_PSD_POINTS, buf + RANDOM_PSD_POINTS, err);
+  }
+  free(buf);
+  free(lam);
+  if (rc) {
+    ae_h5_abandon(h);
+    return rc;
+  }
+  return close_file(h, NULL, err);
 }

@@ -461,6 +461,9 @@ int ae_random_predict(const ae_scenario *s, ae_random_result **out, ae_error *er
   r->Sigma = r->A + n * n;
   r->B = r->Sigma + n * n;
   double *Cfull = r->B + n * mm;           /* n_out × n */
+  r->C = Cfull;
+  snprintf(r->aero_model, sizeof r->aero_model, "%s", ae_model_aero_name(m));
+  snprintf(r->polar, sizeof r->polar, "%s", ae_polar_name(polar));
   double *J = Cfull + n_out * n;           /* (n_m + n_o) × (n_m + 2): columns d/dy_j, w, u */
   double *ywork = J + (n_m + n_o) * (n_m + 2), *fwork = ywork + N, *y_eq = fwork + N;
   double *dwork = y_eq + N + N;            /* 2(n_m + n_o) */
@@ -473,7 +476,8 @@ int ae_random_predict(const ae_scenario *s, ae_random_result **out, ae_error *er
   /* Equilibrium in the undisturbed flow. */
   const double calm[2] = {0, 0};
   rc = ae_model_initial_state(m, y_eq, err);
-  if (!rc) rc = ae_linear_equilibrium_gust(m, calm, y_eq, err);
+  /* Newton over the system's states: the gust-driven ones (Küssner) settle too. */
+  if (!rc) rc = ae_linear_equilibrium_states(m, calm, idx, n_m, y_eq, err);
   if (rc) {
     free(owork);
     goto fail;
@@ -615,4 +619,26 @@ fail:
   ae_polar_free(polar);
   ae_random_free(r);
   return rc;
+}
+
+double ae_random_output_psd(const ae_random_result *r, size_t i, double f_hz) {
+  size_t n = r->n;
+  double complex *M = malloc(n * n * sizeof *M), *x = malloc(n * sizeof *x);
+  double G = NAN;
+  if (M && x) {
+    for (size_t a = 0; a < n; a++)
+      for (size_t b = 0; b < n; b++) M[a * n + b] = (a == b ? 2 * M_PI * f_hz * I : 0) - r->A[b * n + a];
+    for (size_t a = 0; a < n; a++) x[a] = r->C[i * n + a];
+    if (!csolve(M, x, n, 1)) { /* x = (iωI − A)⁻ᵀ cᵀ */
+      G = 0;
+      for (size_t j = 0; j < r->m; j++) {
+        double complex h = 0;
+        for (size_t a = 0; a < n; a++) h += x[a] * r->B[a * r->m + j];
+        G += 2 * creal(h * conj(h));
+      }
+    }
+  }
+  free(M);
+  free(x);
+  return G;
 }

@@ -201,5 +201,30 @@ fi
 missing=$(grep -vxFf "$SRC/docs/scenario.md" "$T/keys.md")
 [ -z "$missing" ] && ok "docs/scenario.md matches 'aesim keys --markdown'" || bad "docs/scenario.md is stale: $missing"
 
+# aesim random: a kind = random file from a turbulence scenario, its JSON; a scenario without
+# turbulence is bad input (exit 2, naming gust.type) and writes nothing.
+"$AESIM" random "$SRC/scenarios/turbulence_buffeting.ini" -o "$T/rand.h5" --json > "$T/rand.json"
+rc=$?
+[ $rc -eq 0 ] && [ -f "$T/rand.h5" ] && ok "aesim random writes its file (exit 0)" || bad "aesim random: exit $rc"
+if /usr/bin/python3 -c "import h5py" 2> /dev/null; then
+  /usr/bin/python3 - "$T/rand.h5" "$T/rand.json" <<'PY' && ok "random file: kind, outputs, covariance, PSD; JSON agrees" || bad "random file or JSON"
+import h5py, json, sys, math
+f = h5py.File(sys.argv[1]); d = json.load(open(sys.argv[2]))
+assert f.attrs['kind'] == 'random' and f.attrs['status'] == 'complete'
+names = [n.decode() for n in f['random/output_names'][:]]
+i = names.index('theta'); s = f['random/outputs/std'][i]
+assert abs(s - d['outputs']['theta']['std']) <= 1e-12 * s
+assert abs(s - f['random/outputs/std_frequency_domain'][i]) <= 1e-6 * s
+n = f['random/A'].shape[0]; assert f['random/covariance'].shape == (n, n)
+assert f['random/psd'].shape == (len(names), f['random/psd_frequency'].shape[0])
+PY
+fi
+printf '[structure]\nm = 6\nJ = 0.06\nk_x = 947\nk_theta = 59\n[geometry]\nchord = 0.3\n[flow]\nU = 10\n[polar]\nmodel = linear\n[run]\nt_end = 1\n' > "$T/calm.ini"
+err=$("$AESIM" random "$T/calm.ini" -o "$T/calm_random.h5" 2>&1 > /dev/null)
+rc=$?
+[ $rc -eq 2 ] && echo "$err" | grep -q "gust.type" && [ ! -e "$T/calm_random.h5" ] \
+  && ok "aesim random without turbulence: exit 2 naming gust.type, nothing written" \
+  || bad "aesim random without turbulence: exit $rc, '$err'"
+
 echo "$pass checks, $fail failed"
 [ $fail -eq 0 ]

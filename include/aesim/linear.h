@@ -40,6 +40,11 @@ AE_API int ae_linear_equilibrium(const ae_model *m, double *y, ae_error *err);
 AE_API int ae_linear_equilibrium_gust(const ae_model *m, const double *gust, double *y,
                                       ae_error *err);
 
+/* The same over the states idx[0..n-1] (e.g. with the gust-driven aerodynamic states, which
+ * ae_linear_equilibrium leaves as they are). */
+AE_API int ae_linear_equilibrium_states(const ae_model *m, const double *gust, const size_t *idx,
+                                        size_t n, double *y, ae_error *err);
+
 /* Eigenvalues (and right eigenvectors, columns of V, may be NULL) of the real n×n row-major
  * A, with LAPACKE_dgeev. */
 AE_API int ae_linear_eigen(const double *A, size_t n, double complex *lambda, double complex *V,

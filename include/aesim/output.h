@@ -20,6 +20,7 @@
 #include "aesim/compare.h"
 #include "aesim/error.h"
 #include "aesim/linear.h"
+#include "aesim/random.h"
 #include "aesim/scenario.h"
 
 /* The kind = linear file of a linear report of s. */
@@ -30,5 +31,9 @@ AE_API int ae_output_linear(const char *path, const ae_scenario *s, const ae_lin
  * (the file then says status = "failed"); an error is one of writing. */
 AE_API int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_result *r,
                              ae_error *err);
+
+/* The kind = random file of a linear random prediction of s (docs/output.md). */
+AE_API int ae_output_random(const char *path, const ae_scenario *s, const ae_random_result *r,
+                            ae_error *err);
 
 #endif

@@ -87,8 +87,14 @@ typedef struct ae_random_result {
   double *A, *B, *Sigma;      /* n×n, n×m, n×n row-major */
   size_t n_out;
   ae_random_output *out;      /* the model states of the system, then the model's outputs */
+  double *C;                  /* n_out × n: the output map y = C x */
+  char aero_model[64], polar[256];
   double *buffer;
 } ae_random_result;
+
+/* The predicted one-sided PSD per Hz of output i at f (Hz): G(f) = 2 Σ_j |(C (iωI − A)⁻¹ B)_ij|²
+ * with ω = 2πf, (units)²/Hz (the convention of stats.h's Welch estimate). */
+AE_API double ae_random_output_psd(const ae_random_result *r, size_t i, double f_hz);
 
 /* The prediction for scenario s ([gust] type = turbulence): equilibrium with zero gust, the
  * Jacobian over the active and the gust-driven aerodynamic states, B = ∂f/∂(w_g, u_g) and the

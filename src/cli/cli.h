@@ -67,6 +67,7 @@ int cli_keys(int argc, char **argv);
 int cli_linear(int argc, char **argv);
 int cli_compare(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
+int cli_random(int argc, char **argv);
 
 /* A progress bar on stderr, drawn only when stderr is a terminal (cli_progress.c). */
 typedef struct cli_progress {

@@ -20,6 +20,7 @@ static const char USAGE[] =
     "  linear SCENARIO   equilibrium, eigenvalues and critical speeds over a speed range\n"
     "  compare SCENARIO  linear prediction vs nonlinear runs; flutter speed found both ways\n"
     "  sweep SCENARIO    bifurcation sweep: verdict and LCO amplitude vs any scenario key\n"
+    "  random SCENARIO   linear random response to turbulence (Lyapunov, Rice, peak factor)\n"
     "  keys              list every scenario key with units and default\n"
     "\n"
     "options:\n"
@@ -36,6 +37,7 @@ static const struct {
     {"linear", cli_linear},
     {"compare", cli_compare},
     {"sweep", cli_sweep},
+    {"random", cli_random},
     {"keys", cli_keys},
 };
 
