@@ -23,6 +23,7 @@ aesim_sources = files(
   'sweep.c',
   'stats.c',
   'random.c',
+  'random_compare.c',
 )
 aesim_deps = [m_dep, thread_dep, sundials_dep, lapacke_dep, blas_dep, hdf5_dep]
 

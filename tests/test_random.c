@@ -202,9 +202,49 @@ static void wing(void) {
   unbuild(&b);
 }
 
+/* N seeded realisations at two intensities with a hardening cubic pitch spring: at the
+ * scenario's intensity x and θ follow the prediction; at 60 times it θ departs (the spring
+ * stiffens: a smaller rms than linear), and the result does not depend on the thread count. */
+static void compare_seeds(void) {
+  const char *sets[] = {"run.t_end=40", "gust.harmonics=300", "nonlinear.k3_theta=50000"};
+  built b = build(WING, sets, 3);
+  ae_random_compare_options o = {.seeds = 3, .jobs = 1, .n_scales = 2, .scales = {1, 60}};
+  ae_random_compare_result *r1 = NULL, *r2 = NULL;
+  ae_error err;
+  int rc = ae_random_compare_run(b.s, &o, &r1, &err);
+  o.jobs = 2;
+  if (!rc) rc = ae_random_compare_run(b.s, &o, &r2, &err);
+  CHECK(rc == 0 && r1->status == 0 && r2->status == 0, "compare: 2 x 3 realisations ran");
+  if (!rc) {
+    int same = r1->n_rows == r2->n_rows;
+    for (size_t i = 0; same && i < r1->n_rows; i++)
+      same = !memcmp(&r1->rows[i], &r2->rows[i], sizeof r1->rows[i]); /* NaN rates too */
+    CHECK(same, "compare: results bit-identical for 1 and 2 threads");
+    for (size_t i = 0; i < r1->n_rows; i++) {
+      const ae_random_compare_row *w = &r1->rows[i];
+      if (strcmp(w->name, "x") && strcmp(w->name, "theta")) continue;
+      printf("info scale %g %s: predicted %.6g measured %.6g +- %.2g (3 se), ratio %.4f%s\n", w->scale,
+             w->name, w->predicted_std, w->measured_std, 3 * w->measured_std_se, w->ratio,
+             w->departs ? " departs" : "");
+      if (w->scale == 1) {
+        char what[120];
+        snprintf(what, sizeof what, "compare: scale 1, %s follows the prediction (3 se or 3 %%)", w->name);
+        CHECK(!w->departs, what);
+      }
+      if (w->scale == 60 && !strcmp(w->name, "theta"))
+        CHECK(w->departs && w->ratio < 0.9, "compare: scale 60, theta departs below the linear rms (hardening)");
+    }
+    CHECK(r1->departure_scale == 60, "compare: departure reported at scale 60");
+  }
+  ae_random_compare_free(r1);
+  ae_random_compare_free(r2);
+  unbuild(&b);
+}
+
 int main(void) {
   sdof();
   filters();
   wing();
+  compare_seeds();
   return check_done();
 }

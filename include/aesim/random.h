@@ -108,4 +108,48 @@ AE_API int ae_random_output_index(const ae_random_result *r, const char *name);
  * rate of up-crossings of level a, ν⁺(a) = ν0 exp(−(a − μ)²/(2σ²)), 1/s. */
 AE_API double ae_random_rice_rate(const ae_random_output *o, double a);
 
+/* ---------------------------------------------------------------- against nonlinear runs */
+
+/* N seeded nonlinear realisations per turbulence intensity, their statistics beside the
+ * linear prediction (src/random_compare.c). */
+#define AE_RANDOM_MAX_SCALES 16
+typedef struct ae_random_compare_options {
+  size_t seeds;     /* realisations per intensity, seeds gust.seed, gust.seed + 1, ... (>= 2) */
+  int jobs;         /* threads (<= 0: the processor count); results do not depend on it */
+  size_t n_scales;  /* intensity factors on sigma_w and sigma_u (0: the scenario's, 1) */
+  double scales[AE_RANDOM_MAX_SCALES];
+} ae_random_compare_options;
+
+/* One output at one intensity. The measured values are averages over the seeds of each
+ * record's statistic after the burn-in, their standard errors from the seed-to-seed
+ * scatter, sd/√N (which also holds the harmonic-sum generator's Riemann-sum scatter). */
+typedef struct ae_random_compare_row {
+  double scale;
+  char name[32];
+  double predicted_mean, predicted_std;
+  double measured_mean, measured_mean_se, measured_std, measured_std_se;
+  double ratio;   /* measured_std / predicted_std */
+  int departs;    /* |measured − predicted std| > max(3 se, 3 % of predicted) */
+  /* Up-crossings of the predicted μ + σ and μ + 2σ (displacements only; NaN otherwise):
+   * Rice's rate and the measured mean rate with its seed-to-seed standard error, 1/s. */
+  double rice1, rate1, rate1_se, rice2, rate2, rate2_se;
+} ae_random_compare_row;
+
+typedef struct ae_random_compare_result {
+  ae_random_result *prediction; /* at the scenario's intensity (scale 1), owned */
+  size_t seeds, n_scales, n_outputs, n_rows; /* rows = n_scales × n_outputs, scale-major */
+  ae_random_compare_row *rows;
+  double departure_scale; /* the smallest scale at which a displacement departs (NaN: none) */
+  int status;             /* AE_OK, or the first failed run's code (failure says which) */
+  char failure[1024];
+  double wall_seconds;
+} ae_random_compare_result;
+
+/* The prediction, then seeds × n_scales runs on jobs threads (no HDF5 is written). A failed
+ * run (e.g. a runaway at a large intensity) is reported in status/failure and its row left
+ * NaN; the function still returns AE_OK unless the prediction or the setup failed. */
+AE_API int ae_random_compare_run(const ae_scenario *s, const ae_random_compare_options *o,
+                                 ae_random_compare_result **out, ae_error *err);
+AE_API void ae_random_compare_free(ae_random_compare_result *r);
+
 #endif

@@ -31,20 +31,114 @@ static const char RANDOM_USAGE[] =
     "  --json             JSON summary on stdout instead of the table\n"
     "  --run              also run the nonlinear scenario (its file: [output] path) and show\n"
     "                     its measured std +- 3 standard errors beside the prediction\n"
+    "  --seeds N          instead: N seeded nonlinear realisations (seeds gust.seed ...\n"
+    "                     gust.seed + N - 1, no files) per intensity, their mean std +- 3\n"
+    "                     seed-to-seed standard errors and crossing rates beside the\n"
+    "                     prediction, and the smallest intensity where they depart from it\n"
+    "  --scales A,B,...   intensity factors on sigma_w and sigma_u for --seeds (default 1)\n"
+    "  -j, --jobs J       threads for --seeds (default: the processor count; results do\n"
+    "                     not depend on it)\n"
     "\n"
     "exit codes: 0 ok, 1 usage, 2 bad input, 3 numerical failure (e.g. unstable), 4 I/O\n";
 
 typedef struct random_args {
   cli_common c;
   int run;
+  ae_random_compare_options cmp;
 } random_args;
 
 static int random_option(void *ctx, const char *opt, const char *val) {
-  (void)val;
   random_args *a = ctx;
-  if (strcmp(opt, "--run")) return CLI_OPT_UNKNOWN;
-  a->run = 1;
-  return CLI_OPT_FLAG;
+  if (!strcmp(opt, "--run")) {
+    a->run = 1;
+    return CLI_OPT_FLAG;
+  }
+  int seeds = !strcmp(opt, "--seeds"), scales = !strcmp(opt, "--scales");
+  if (!seeds && !scales) return CLI_OPT_UNKNOWN;
+  if (!val) return cli_option_error("random", "option '%s' needs a value", opt);
+  char *end;
+  if (seeds) {
+    long n = strtol(val, &end, 10);
+    if (*end || n < 2 || n > 100000)
+      return cli_option_error("random", "--seeds '%s': expected an integer from 2 to 100000", val);
+    a->cmp.seeds = (size_t)n;
+    return CLI_OPT_VALUE;
+  }
+  const char *q = val;
+  a->cmp.n_scales = 0;
+  for (;;) {
+    double v = strtod(q, &end);
+    if (end == q || !(v > 0) || !isfinite(v) || a->cmp.n_scales == AE_RANDOM_MAX_SCALES)
+      return cli_option_error("random", "--scales '%s': expected up to %d positive numbers "
+                              "separated by commas", val, AE_RANDOM_MAX_SCALES);
+    a->cmp.scales[a->cmp.n_scales++] = v;
+    if (*end == ',') {
+      q = end + 1;
+      continue;
+    }
+    if (*end) return cli_option_error("random", "--scales '%s': unexpected '%s'", val, end);
+    break;
+  }
+  return CLI_OPT_VALUE;
+}
+
+static void print_compare(const ae_scenario *s, const ae_random_compare_result *r) {
+  printf("%s: %zu seeded nonlinear realisations per intensity against the linear prediction "
+         "(+- 3 seed-to-seed standard errors), %.1f s wall\n", ae_scenario_name(s), r->seeds,
+         r->wall_seconds);
+  printf("%6s %-10s %12s %12s %10s %8s %9s %9s %9s %9s\n", "scale", "output", "predicted",
+         "measured", "+-3 se", "ratio", "Rice 1s", "meas 1s", "Rice 2s", "meas 2s");
+  for (size_t i = 0; i < r->n_rows; i++) {
+    const ae_random_compare_row *w = &r->rows[i];
+    printf("%6.3g %-10s %12.5g %12.5g %10.2g %8.4f", w->scale, w->name, w->predicted_std,
+           w->measured_std, 3 * w->measured_std_se, w->ratio);
+    if (!isnan(w->rice1))
+      printf(" %9.4g %9.4g %9.4g %9.4g", w->rice1, w->rate1, w->rice2, w->rate2);
+    else
+      printf(" %9s %9s %9s %9s", "", "", "", "");
+    printf("%s\n", w->departs ? "  departs" : "");
+  }
+  if (isnan(r->departure_scale))
+    printf("the displacements follow the linear prediction at every scale\n");
+  else
+    printf("the nonlinear response departs from the linear prediction from scale %g on "
+           "(|measured - predicted| > max(3 se, 3 %%))\n", r->departure_scale);
+  if (r->status) printf("failed run: %s\n", r->failure);
+}
+
+static void print_compare_json(const ae_scenario *s, const ae_random_compare_result *r) {
+  json_writer w = {.f = stdout};
+  json_begin_object(&w, NULL);
+  json_string(&w, "scenario", ae_scenario_name(s));
+  json_string(&w, "status", r->status ? "failed" : "ok");
+  if (r->status) json_string(&w, "failure", r->failure);
+  json_int(&w, "seeds", (long)r->seeds);
+  json_number(&w, "departure_scale", r->departure_scale);
+  json_begin_array(&w, "rows");
+  for (size_t i = 0; i < r->n_rows; i++) {
+    const ae_random_compare_row *q = &r->rows[i];
+    json_begin_object(&w, NULL);
+    json_number(&w, "scale", q->scale);
+    json_string(&w, "output", q->name);
+    json_number(&w, "predicted_mean", q->predicted_mean);
+    json_number(&w, "predicted_std", q->predicted_std);
+    json_number(&w, "measured_mean", q->measured_mean);
+    json_number(&w, "measured_mean_se", q->measured_mean_se);
+    json_number(&w, "measured_std", q->measured_std);
+    json_number(&w, "measured_std_se", q->measured_std_se);
+    json_number(&w, "ratio", q->ratio);
+    json_bool(&w, "departs", q->departs);
+    json_number(&w, "rice_rate_1sigma", q->rice1);
+    json_number(&w, "rate_1sigma", q->rate1);
+    json_number(&w, "rate_1sigma_se", q->rate1_se);
+    json_number(&w, "rice_rate_2sigma", q->rice2);
+    json_number(&w, "rate_2sigma", q->rate2);
+    json_number(&w, "rate_2sigma_se", q->rate2_se);
+    json_end_object(&w);
+  }
+  json_end_array(&w);
+  json_number(&w, "wall_seconds", r->wall_seconds);
+  json_end_object(&w);
 }
 
 /* The measured statistics of a prediction's output (NULL when not run or not a channel). */
@@ -116,11 +210,31 @@ static void print_json(const ae_scenario *s, const ae_random_result *r, const ae
 
 int cli_random(int argc, char **argv) {
   random_args a = {0};
-  cli_spec spec = {.cmd = "random", .usage = RANDOM_USAGE, .option = random_option, .ctx = &a};
+  cli_spec spec = {.cmd = "random", .usage = RANDOM_USAGE, .takes_jobs = 1,
+                   .option = random_option, .ctx = &a};
   int rc = cli_parse_args(argc, argv, &spec, &a.c);
+  if (!rc && a.cmp.n_scales && !a.cmp.seeds) rc = cli_usage_error("random", "--scales needs --seeds N");
+  if (!rc && a.cmp.seeds && a.run) rc = cli_usage_error("random", "--run and --seeds exclude each other");
   if (rc) {
     free(a.c.sets);
     return rc < 0 ? EXIT_OK : rc;
+  }
+  if (a.cmp.seeds) {
+    ae_error err;
+    ae_error_clear(&err);
+    ae_scenario *s = NULL;
+    ae_random_compare_result *r = NULL;
+    a.cmp.jobs = a.c.jobs;
+    int status = ae_scenario_load(a.c.scenario, a.c.sets, a.c.n_sets, &s, &err);
+    if (!status) status = ae_random_compare_run(s, &a.cmp, &r, &err);
+    if (status) cli_report("random", &err);
+    else if (a.c.json) print_compare_json(s, r);
+    else print_compare(s, r);
+    if (!status && r->status) status = r->status;
+    ae_random_compare_free(r);
+    ae_scenario_free(s);
+    free(a.c.sets);
+    return cli_exit_code(status);
   }
   ae_error err;
   ae_error_clear(&err);
