@@ -291,6 +291,16 @@ def main():
         synth_sweep(sweep_file)
         print("note: aesim has no sweep command yet: synthetic sweep file")
 
+    # the random plot: a short buffeting run (its /statistics) and the prediction
+    rand_run, rand_pred = path("buffet.h5"), path("buffet_random.h5")
+    aesim("run", sc("turbulence_buffeting.ini"), "--set", "run.t_end=25", "-o", rand_run)
+    aesim("random", sc("turbulence_buffeting.ini"), "-o", rand_pred)
+    plot_ok("random", lambda s: s["channel"] == "theta" and len(s["rates"]) == 25
+            and 0.6 < s["std_measured"] / s["std_predicted"] < 1.4,
+            "random", rand_run, "--prediction", rand_pred)
+    expect_error("random_not_random", 2, 'reads kind = "random"', "random", rand_run,
+                 "--prediction", rand_run, "-o", path("x.png"))
+
     # --- every command: a PNG of the requested size, not blank, the right content -------
     plot_ok("orbit", lambda s: s["cycles"] > 100 and s["coherence"] > 0.9, "orbit", run_file)
     plot_ok("orbit_window", lambda s: abs(s["t0"] - 25) < 1e-9 and s["t1"] == 30,

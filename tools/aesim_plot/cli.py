@@ -24,6 +24,8 @@ COMMANDS = {
                                    " sweeps (aesim sweep file)"),
     "compare": ("compare", "linear Re λ against nonlinear measured σ, both flutter speeds"
                            " (aesim compare file)"),
+    "random": ("randomplot", "a run's PSD, level crossings and histogram against the linear"
+                             " random prediction (aesim run file + aesim random file)"),
 }
 
 EPILOG = """\

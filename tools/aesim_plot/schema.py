@@ -18,6 +18,7 @@ PRODUCER = {
     "linear": "aesim linear",
     "compare": "aesim compare",
     "sweep": "aesim sweep",
+    "random": "aesim random",
 }
 
 
