@@ -868,8 +868,56 @@ static const char *random_state_of(const void *src, size_t i) {
  * |λ|/2π to ten times the fastest's. */
 enum { RANDOM_PSD_POINTS = 400 };
 
+static const ae_channel RANDOM_COMPARE_CHANNELS[] = {
+    {"scale", "-", "intensity factor on sigma_w and sigma_u"},
+    {"predicted_mean", "output units", "equilibrium value"},
+    {"predicted_std", "output units", "linear prediction, scale * std"},
+    {"measured_mean", "output units", "mean over the seeds of each run's mean"},
+    {"measured_mean_se", "output units", "its standard error from the seed-to-seed scatter"},
+    {"measured_std", "output units", "mean over the seeds of each run's std"},
+    {"measured_std_se", "output units", "its standard error, sd/sqrt(N) over the seeds"},
+    {"ratio", "-", "measured_std / predicted_std"},
+    {"departs", "-", "1: |measured - predicted std| > max(3 se, 3 % of predicted)"},
+    {"rice_rate_1sigma", "1/s", "Rice: up-crossings of the predicted mean + std (displacements)"},
+    {"rate_1sigma", "1/s", "measured mean rate of those up-crossings"},
+    {"rate_1sigma_se", "1/s", "its standard error over the seeds"},
+    {"rice_rate_2sigma", "1/s", "Rice: up-crossings of mean + 2 std"},
+    {"rate_2sigma", "1/s", "measured mean rate"},
+    {"rate_2sigma_se", "1/s", "its standard error over the seeds"},
+};
+
+static void random_compare_row(const void *src, size_t i, double *row) {
+  const ae_random_compare_row *w = ((const ae_random_compare_result *)src)->rows + i;
+  PUT_ROW(row, COUNT(RANDOM_COMPARE_CHANNELS), w->scale, w->predicted_mean, w->predicted_std,
+          w->measured_mean, w->measured_mean_se, w->measured_std, w->measured_std_se, w->ratio,
+          (double)w->departs, w->rice1, w->rate1, w->rate1_se, w->rice2, w->rate2, w->rate2_se);
+}
+
+static const char *random_compare_name_of(const void *src, size_t i) {
+  return ((const ae_random_compare_result *)src)->rows[i].name;
+}
+
+static int put_random_compare(ae_h5 *h, const ae_random_compare_result *c, ae_error *err) {
+  const out_attr a[] = {
+      I64("seeds", c->seeds),
+      I64("scales", c->n_scales),
+      F64("departure_scale", c->departure_scale),
+      F64("wall_seconds", c->wall_seconds),
+      STR("failure", c->status ? c->failure : ""),
+  };
+  int rc = ae_h5_group(h, "/random/compare", err);
+  if (!rc) rc = put_attrs(h, "/random/compare", a, COUNT(a), err);
+  if (!rc)
+    rc = put_table(h, "/random/compare/rows", RANDOM_COMPARE_CHANNELS,
+                   COUNT(RANDOM_COMPARE_CHANNELS), c->n_rows, random_compare_row, c, err);
+  if (!rc)
+    rc = put_strings(h, "/random/compare/outputs", c->n_rows, random_compare_name_of, c,
+                     "output of each row", err);
+  return rc;
+}
+
 int ae_output_random(const char *path, const ae_scenario *s, const ae_random_result *r,
-                     ae_error *err) {
+                     const ae_random_compare_result *cmp, ae_error *err) {
   const ae_params *p = ae_scenario_params(s);
   const out_attr own[] = {
       F64("U", p->U),
@@ -926,9 +974,10 @@ int ae_output_random(const char *path, const ae_scenario *s, const ae_random_res
   }
   free(buf);
   free(lam);
+  if (!rc && cmp) rc = put_random_compare(h, cmp, err);
   if (rc) {
     ae_h5_abandon(h);
     return rc;
   }
-  return close_file(h, NULL, err);
+  return close_file(h, cmp && cmp->status ? cmp->failure : NULL, err);
 }

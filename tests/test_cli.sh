@@ -219,6 +219,18 @@ n = f['random/A'].shape[0]; assert f['random/covariance'].shape == (n, n)
 assert f['random/psd'].shape == (len(names), f['random/psd_frequency'].shape[0])
 PY
 fi
+"$AESIM" random "$SRC/scenarios/turbulence_buffeting.ini" --seeds 2 --jobs 2 --set run.t_end=12 \
+  --set statistics.burn_in=2 -o "$T/rand_seeds.h5" > "$T/rand_seeds.txt"
+rc=$?
+[ $rc -eq 0 ] && grep -q "seeded nonlinear realisations" "$T/rand_seeds.txt" \
+  && ok "aesim random --seeds 2: the comparison table (exit 0)" || bad "aesim random --seeds: exit $rc"
+if /usr/bin/python3 -c "import h5py" 2> /dev/null; then
+  /usr/bin/python3 -c "import h5py,sys; f=h5py.File(sys.argv[1]); g=f['random/compare']; assert g.attrs['seeds'] == 2 and 'theta' in [n.decode() for n in g['outputs'][:]] and g['rows/measured_std'].shape[0] > 0" "$T/rand_seeds.h5" \
+    && ok "random --seeds file has /random/compare" || bad "random --seeds file lacks /random/compare"
+fi
+"$AESIM" random "$SRC/scenarios/turbulence_buffeting.ini" --scales 1,2 > /dev/null 2>&1
+rc=$?
+[ $rc -eq 1 ] && ok "random --scales without --seeds: usage error (exit 1)" || bad "random --scales alone: exit $rc"
 printf '[structure]\nm = 6\nJ = 0.06\nk_x = 947\nk_theta = 59\n[geometry]\nchord = 0.3\n[flow]\nU = 10\n[polar]\nmodel = linear\n[run]\nt_end = 1\n' > "$T/calm.ini"
 err=$("$AESIM" random "$T/calm.ini" -o "$T/calm_random.h5" 2>&1 > /dev/null)
 rc=$?

@@ -184,6 +184,23 @@ static void wing(void) {
     CHECK_CLOSE(sx->std, ox->std, 0, tol_x, "wing: rms x of the run = Lyapunov (3 % or 3 se)");
     CHECK_CLOSE(st->std, ot->std, 0, tol_t, "wing: rms theta of the run = Lyapunov (3 % or 3 se)");
     CHECK_CLOSE(sx->mean, ox->mean, 0, 3 * sx->mean_se + 1e-12, "wing: mean x = equilibrium (3 se)");
+    /* The generated turbulence: its rms against the realisation's band-limited target
+     * sqrt(sum a_k^2/2) (ae_gust_band) and against sigma_w, within 3 standard errors. */
+    int jw = -1;
+    for (size_t k = 0; k < res->n_stats; k++)
+      if (!strcmp(res->stats_name[k], "w_g")) jw = (int)k;
+    ae_gust *g = NULL;
+    double lo, hi, var_w, var_u;
+    if (jw >= 0 && !ae_gust_create(ae_scenario_params(b2.s), &g, &err)) {
+      ae_gust_band(g, &lo, &hi, &var_w, &var_u);
+      const ae_stats_summary *sw = &res->statistics[jw];
+      printf("info w_g: rms %.6g +- %.2g (se), band-limited target %.6g, sigma_w 0.05\n", sw->std,
+             sw->std_se, sqrt(var_w));
+      CHECK_CLOSE(sw->std, sqrt(var_w), 0, 3 * sw->std_se, "turbulence: rms w_g = band-limited target (3 se)");
+      CHECK_CLOSE(sw->std, 0.05, 0, 3 * sw->std_se, "turbulence: rms w_g = sigma_w (3 se)");
+    }
+    CHECK(g != NULL, "gust built for its band");
+    ae_gust_free(g);
     for (size_t k = 0; k < res->n_crossings; k++) {
       const ae_stats_crossing *c = &res->crossings[k];
       const ae_random_output *o = c->channel == 0 ? ox : ot;

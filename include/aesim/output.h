@@ -32,8 +32,10 @@ AE_API int ae_output_linear(const char *path, const ae_scenario *s, const ae_lin
 AE_API int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_result *r,
                              ae_error *err);
 
-/* The kind = random file of a linear random prediction of s (docs/output.md). */
+/* The kind = random file of a linear random prediction of s (docs/output.md); with cmp (may
+ * be NULL) also the comparison with seeded nonlinear realisations in /random/compare (the
+ * file then says status = "failed" if one of its runs failed). */
 AE_API int ae_output_random(const char *path, const ae_scenario *s, const ae_random_result *r,
-                            ae_error *err);
+                            const ae_random_compare_result *cmp, ae_error *err);
 
 #endif

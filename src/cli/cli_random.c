@@ -32,7 +32,8 @@ static const char RANDOM_USAGE[] =
     "  --run              also run the nonlinear scenario (its file: [output] path) and show\n"
     "                     its measured std +- 3 standard errors beside the prediction\n"
     "  --seeds N          instead: N seeded nonlinear realisations (seeds gust.seed ...\n"
-    "                     gust.seed + N - 1, no files) per intensity, their mean std +- 3\n"
+    "                     gust.seed + N - 1, no run files; /random/compare in OUT.h5) per\n"
+    "                     intensity, their mean std +- 3\n"
     "                     seed-to-seed standard errors and crossing rates beside the\n"
     "                     prediction, and the smallest intensity where they depart from it\n"
     "  --scales A,B,...   intensity factors on sigma_w and sigma_u for --seeds (default 1)\n"
@@ -227,9 +228,16 @@ int cli_random(int argc, char **argv) {
     a.cmp.jobs = a.c.jobs;
     int status = ae_scenario_load(a.c.scenario, a.c.sets, a.c.n_sets, &s, &err);
     if (!status) status = ae_random_compare_run(s, &a.cmp, &r, &err);
+    char path[1100];
+    if (a.c.output) snprintf(path, sizeof path, "%s", a.c.output);
+    else cli_default_output(a.c.scenario, "random", path, sizeof path);
+    if (!status) status = ae_output_random(path, s, r->prediction, r, &err);
     if (status) cli_report("random", &err);
     else if (a.c.json) print_compare_json(s, r);
-    else print_compare(s, r);
+    else {
+      print_compare(s, r);
+      printf("-> %s\n", path);
+    }
     if (!status && r->status) status = r->status;
     ae_random_compare_free(r);
     ae_scenario_free(s);
@@ -246,7 +254,7 @@ int cli_random(int argc, char **argv) {
   char path[1100];
   if (a.c.output) snprintf(path, sizeof path, "%s", a.c.output);
   else cli_default_output(a.c.scenario, "random", path, sizeof path);
-  if (!status) status = ae_output_random(path, s, r, &err);
+  if (!status) status = ae_output_random(path, s, r, NULL, &err);
   if (!status && a.run) {
     res = malloc(sizeof *res);
     if (!res) status = ae_error_set(&err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
