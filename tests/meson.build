@@ -19,7 +19,6 @@ unit_tests = {
   'gust' : 'test_gust.c',
   'structure' : 'test_structure.c',
   'stats' : 'test_stats.c',
-  'random' : 'test_random.c',
 }
 # White-box: they link the static aesim_core and may include its internal headers (src/).
 internal_inc = include_directories('../src')
@@ -28,6 +27,11 @@ foreach name, src : unit_tests
     include_directories : internal_inc)
   test(name, exe, env : test_env, timeout : 120)
 endforeach
+# The random-response test integrates several long turbulence records (about 20 s of CPU,
+# several times that under the sanitizers).
+test_random = executable('test_random', 'test_random.c', dependencies : aesim_dep,
+  include_directories : internal_inc)
+test('random', test_random, env : test_env, timeout : 400)
 
 bash = find_program('bash')
 test('scenarios', bash, args : [files('test_scenarios.sh'), aesim_exe, meson.project_source_root()],

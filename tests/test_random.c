@@ -258,8 +258,44 @@ static void compare_seeds(void) {
   unbuild(&b);
 }
 
+/* The unsteady model (Wagner and Küssner states in the linear system) on the buffeting
+ * section in vertical Dryden turbulence: 4 seeds × 80 s, the rms of x and θ within 3
+ * seed-to-seed standard errors (or 3 %) of the prediction. */
+static void unsteady_seeds(void) {
+  char path[700];
+  const char *root = getenv("AESIM_SOURCE_ROOT");
+  snprintf(path, sizeof path, "%s/scenarios/turbulence_buffeting.ini", root ? root : ".");
+  const char *sets[] = {"gust.sigma_u=0", "gust.sigma_w=0.1", "run.t_end=85", "gust.harmonics=1000"};
+  ae_scenario *s = NULL;
+  ae_error err;
+  if (ae_scenario_load(path, sets, 4, &s, &err)) {
+    printf("FAIL load %s: %s\n", path, err.msg);
+    check_failures++;
+    return;
+  }
+  ae_random_compare_options o = {.seeds = 4, .jobs = 0};
+  ae_random_compare_result *r = NULL;
+  int rc = ae_random_compare_run(s, &o, &r, &err);
+  CHECK(rc == 0 && r->status == 0, "unsteady: 4 realisations ran");
+  if (!rc) {
+    CHECK(r->prediction->n_model == 8, "unsteady: 4 structural + 2 Wagner + 2 Kussner states");
+    for (size_t i = 0; i < r->n_rows; i++) {
+      const ae_random_compare_row *w = &r->rows[i];
+      if (strcmp(w->name, "x") && strcmp(w->name, "theta")) continue;
+      char what[160];
+      snprintf(what, sizeof what, "unsteady: mean rms of %s over 4 seeds = Lyapunov (3 se or 3 %%)",
+               w->name);
+      CHECK_CLOSE(w->measured_std, w->predicted_std, 0,
+                  fmax(3 * w->measured_std_se, 0.03 * w->predicted_std), what);
+    }
+  }
+  ae_random_compare_free(r);
+  ae_scenario_free(s);
+}
+
 int main(void) {
   sdof();
+  unsteady_seeds();
   filters();
   wing();
   compare_seeds();
