@@ -5,7 +5,8 @@
  *  - a single-dof oscillator m ẍ + c ẋ + k x = f under white noise: σ_x² = π S₀ /(k c)
  *    = π S₀/(2 ζ ω³ m²) and σ_ẋ² = π S₀/(m c) (Crandall & Mark, "Random Vibration in
  *    Mechanical Systems", 1963, eq. 2.72; Newland 3rd ed. §7.4), Lyapunov within 1e-10, the
- *    frequency-domain integral within 1e-6; a non-symmetric 6-state system against the
+ *    frequency-domain integral within 1e-6, a 2000 s seeded Euler–Maruyama run within its
+ *    own 3-sigma interval; a non-symmetric 6-state system against the
  *    residual of the Lyapunov equation and the frequency integral;
  *  - the Dryden filters: output PSD |H|²/π = Φ(ω/U)/U (gust.h's spectrum) within 1e-10 at 20
  *    frequencies, the filter's Lyapunov variance = σ² within 1e-12; the von Kármán
@@ -15,6 +16,7 @@
  *    nonlinear run within 3 % or 3 standard errors (the stated interval) of the prediction;
  *    up-crossings of μ + σ and μ + 2σ within 3 standard errors of Rice's rates. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +25,7 @@
 #include "aesim/gust.h"
 #include "aesim/random.h"
 #include "aesim/run.h"
+#include "aesim/stats.h"
 #include "check.h"
 #include "fixture.h"
 
@@ -41,6 +44,44 @@ static void sdof(void) {
   CHECK(ae_random_frequency_variances(A, B, 1, C, 2, 2, var, &err) == 0, "SDOF: frequency integral");
   CHECK_CLOSE(var[0], X[0], 1e-6, 0, "SDOF: frequency-domain var x = Lyapunov");
   CHECK_CLOSE(var[1], X[3], 1e-6, 0, "SDOF: frequency-domain var xdot = Lyapunov");
+
+  /* A long seeded time-domain run of the same oscillator, independent of the Lyapunov solve:
+   * semi-implicit Euler–Maruyama (v += dt (−k x − c v)/m + √(2πS₀ dt)/m ξ, x += dt v) with
+   * dt = 2e-4 s (ω dt = 0.004: the scheme's bias of the variances is O(ω dt), well inside
+   * the statistical interval), 2000 s sampled every 5 steps into the run statistics; the
+   * variances within their own 3-sigma intervals (var se = 2 σ se(σ), about ±9 % here). */
+  {
+    double dt = 2e-4, xs = 0, vs = 0, amp = sqrt(2 * M_PI * S0 * dt) / m;
+    ae_stats_config sc = {.dt = 5 * dt, .burn_in = 5.0, .segment = 8192};
+    static const ae_channel ch2[2] = {{"x", "m", ""}, {"xdot", "m/s", ""}};
+    ae_stats *st;
+    ae_stats_create(&sc, ch2, 2, &st, &err);
+    uint64_t state = 2024;
+    long nsteps = (long)(2005.0 / dt);
+    for (long step = 0; step <= nsteps; step++) {
+      if (step % 5 == 0) {
+        double row[2] = {xs, vs};
+        ae_stats_add(st, (double)(step / 5) * sc.dt, row, &err);
+      }
+      /* standard normal from splitmix64 + Box–Muller */
+      uint64_t z1 = (state += 0x9e3779b97f4a7c15ULL), z2 = (state += 0x9e3779b97f4a7c15ULL);
+      z1 = (z1 ^ (z1 >> 30)) * 0xbf58476d1ce4e5b9ULL; z1 = (z1 ^ (z1 >> 27)) * 0x94d049bb133111ebULL; z1 ^= z1 >> 31;
+      z2 = (z2 ^ (z2 >> 30)) * 0xbf58476d1ce4e5b9ULL; z2 = (z2 ^ (z2 >> 27)) * 0x94d049bb133111ebULL; z2 ^= z2 >> 31;
+      double u1 = ((double)(z1 >> 11) + 0.5) * 0x1.0p-53, u2 = (double)(z2 >> 11) * 0x1.0p-53;
+      double xi = sqrt(-2 * log(u1)) * cos(2 * M_PI * u2);
+      vs += dt * (-k * xs - c * vs) / m + amp * xi;
+      xs += dt * vs;
+    }
+    ae_stats_finish(st, &err);
+    const ae_stats_summary *rx = ae_stats_result(st, 0), *rv = ae_stats_result(st, 1);
+    printf("info SDOF time domain: var x %.6g +- %.2g (se), var xdot %.6g +- %.2g\n",
+           rx->std * rx->std, 2 * rx->std * rx->std_se, rv->std * rv->std, 2 * rv->std * rv->std_se);
+    CHECK_CLOSE(rx->std * rx->std, X[0], 0, 3 * 2 * rx->std * rx->std_se,
+                "SDOF: time-domain var x of a 2000 s seeded run = Lyapunov (3 se)");
+    CHECK_CLOSE(rv->std * rv->std, X[3], 0, 3 * 2 * rv->std * rv->std_se,
+                "SDOF: time-domain var xdot = Lyapunov (3 se)");
+    ae_stats_free(st);
+  }
 
   /* A stable non-normal 6×6 with two inputs: the residual ‖AX + XAᵀ + Q‖ and the integral. */
   enum { N = 6 };
