@@ -223,8 +223,10 @@ static void motion_state_at(const ae_model *m, double t, const double *y, motion
   }
 }
 
+/* gust: {w_g, u_g} given (the random analysis differentiates with respect to it), or NULL
+ * for the scenario's gust at t. */
 static void aero_input_ms(const ae_model *m, double t, const double *y, const motion_state *ms,
-                          ae_aero_in *in) {
+                          const double *gust, ae_aero_in *in) {
   const ae_structure *st = &m->st;
   int ix = st->index[AE_DOF_HEAVE], ith = st->index[AE_DOF_PITCH], iy = st->index[AE_DOF_SWAY];
   in->t = t;
@@ -236,7 +238,12 @@ static void aero_input_ms(const ae_model *m, double t, const double *y, const mo
   in->ydot = iy >= 0 ? ms->qdot[iy] : 0.0;
   in->alpha0 = ms->alpha0;
   in->U = m->p.U;
-  ae_gust_velocity(m->gust, t, m->p.U, m->gust_station, &in->w_g, &in->u_g);
+  if (gust) {
+    in->w_g = gust[0];
+    in->u_g = gust[1];
+  } else {
+    ae_gust_velocity(m->gust, t, m->p.U, m->gust_station, &in->w_g, &in->u_g);
+  }
   in->z = y + m->aero0;
 }
 
@@ -259,7 +266,7 @@ int ae_model_initial_state(const ae_model *m, double *y0, ae_error *err) {
   }
   if (m->p.aero_states_zero) return AE_OK; /* the flow starts impulsively: no history */
   ae_aero_in in;
-  aero_input_ms(m, 0.0, y0, &ms, &in);
+  aero_input_ms(m, 0.0, y0, &ms, NULL, &in);
   m->aero->initial(m->aero_self, &in, y0 + m->aero0);
   return AE_OK;
 }
@@ -278,11 +285,11 @@ typedef struct eval_result {
   double F_total[AE_MAX_DOFS]; /* by table index */
 } eval_result;
 
-static int evaluate(const ae_model *m, double t, const double *y, double *zdot,
-                    eval_result *r, ae_error *err) {
+static int evaluate(const ae_model *m, double t, const double *y, const double *gust,
+                    double *zdot, eval_result *r, ae_error *err) {
   const ae_structure *st = &m->st;
   motion_state_at(m, t, y, &r->ms);
-  aero_input_ms(m, t, y, &r->ms, &r->in);
+  aero_input_ms(m, t, y, &r->ms, gust, &r->in);
   int rc = m->aero->eval(m->aero_self, &r->in, &r->aero, zdot, err);
   if (rc) return rc;
   double damping[AE_MAX_DOFS], spring[AE_MAX_DOFS], f[AE_MAX_DOFS];
@@ -319,8 +326,13 @@ static int evaluate(const ae_model *m, double t, const double *y, double *zdot,
 }
 
 int ae_model_rhs(const ae_model *m, double t, const double *y, double *ydot, ae_error *err) {
+  return ae_model_rhs_gust(m, t, y, NULL, ydot, err);
+}
+
+int ae_model_rhs_gust(const ae_model *m, double t, const double *y, const double *gust,
+                      double *ydot, ae_error *err) {
   eval_result r;
-  int rc = evaluate(m, t, y, ydot + m->aero0, &r, err);
+  int rc = evaluate(m, t, y, gust, ydot + m->aero0, &r, err);
   if (rc) return rc;
   const ae_structure *st = &m->st;
   double work = 0;
@@ -350,11 +362,16 @@ const ae_channel *ae_model_output_channel(const ae_model *m, size_t i) {
 }
 
 int ae_model_outputs(const ae_model *m, double t, const double *y, double *out, ae_error *err) {
+  return ae_model_outputs_gust(m, t, y, NULL, out, err);
+}
+
+int ae_model_outputs_gust(const ae_model *m, double t, const double *y, const double *gust,
+                          double *out, ae_error *err) {
   double zbuf[32];
   double *zd = m->n_aero <= COUNT(zbuf) ? zbuf : malloc(m->n_aero * sizeof *zd);
   if (!zd) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   eval_result r;
-  int rc = evaluate(m, t, y, zd, &r, err);
+  int rc = evaluate(m, t, y, gust, zd, &r, err);
   if (zd != zbuf) free(zd);
   if (rc) return rc;
   const ae_structure *st = &m->st;

@@ -14,6 +14,7 @@
  * HDF5 serial is not thread-safe: the callers use this module from one thread only. */
 #include "aesim/output.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -353,6 +354,102 @@ int ae_output_run_finish(ae_output *o, const ae_run_result *res, const ae_events
                              "state at t_reached, in the order of /run/state_names", err);
   if (!rc) rc = ae_h5_write_strings(h, "/run/state_names", n, names, "state names", err);
   if (!rc && ev) rc = put_events(h, "/events", ev, err);
+  return rc;
+}
+
+/* ---------------------------------------------------------------- run statistics */
+
+static const ae_channel STATS_CHANNELS[] = {
+    {"samples", "-", "samples in the record (after the burn-in)"},
+    {"mean", "channel units", "mean"},
+    {"mean_se", "channel units", "standard error of the mean, sigma sqrt(2 T_I / T)"},
+    {"std", "channel units", "standard deviation (divisor n)"},
+    {"std_se", "channel units", "standard error of std, sigma sqrt(T_2 / T)"},
+    {"skewness", "-", "m3/m2^1.5"},
+    {"skewness_se", "-", "sqrt(6/N_e), N_e = T/(2 T_2) (Gaussian approximation)"},
+    {"kurtosis", "-", "m4/m2^2 (3 for Gaussian data)"},
+    {"kurtosis_se", "-", "sqrt(24/N_e) (Gaussian approximation)"},
+    {"min", "channel units", "smallest sample"},
+    {"max", "channel units", "largest sample"},
+    {"time_min", "s", "time of the smallest sample"},
+    {"time_max", "s", "time of the largest sample"},
+    {"integral_time", "s", "T_I = int rho dtau, from the batch means of one segment each"},
+    {"correlation_time", "s", "T_2 = int rho^2 dtau = int G^2 df / (4 sigma^4), from the PSD"},
+    {"independent_samples", "-", "N_e = T/(2 T_2)"},
+    {"psd_variance", "channel units^2", "integral of the Welch PSD (trapezoid), close to std^2"},
+};
+
+static void stats_row(const void *src, size_t i, double *row) {
+  const ae_stats_summary *r = ae_stats_result(src, i);
+  PUT_ROW(row, COUNT(STATS_CHANNELS), (double)r->n, r->mean, r->mean_se, r->std, r->std_se,
+          r->skewness, r->skewness_se, r->kurtosis, r->kurtosis_se, r->min, r->max, r->t_min,
+          r->t_max, r->integral_time, r->correlation_time, r->independent_samples,
+          r->psd_variance);
+}
+
+static const ae_channel CROSSING_CHANNELS[] = {
+    {"channel", "-", "index in /statistics/channels"},
+    {"level", "channel units", "the level"},
+    {"count", "-", "up-crossings x[k-1] < level <= x[k]"},
+    {"rate", "1/s", "count / record length"},
+    {"rate_se", "1/s", "sqrt(count) / record length (Poisson)"},
+};
+
+static void crossing_row(const void *src, size_t i, double *row) {
+  const ae_stats_crossing *c = ae_stats_crossing_at(src, i);
+  PUT_ROW(row, COUNT(CROSSING_CHANNELS), (double)c->channel, c->level, (double)c->count, c->rate,
+          c->rate_se);
+}
+
+static const char *stats_name_of(const void *src, size_t i) {
+  return ae_stats_channel(src, i)->name;
+}
+static const char *stats_units_of(const void *src, size_t i) {
+  return ae_stats_channel(src, i)->units;
+}
+
+int ae_output_run_statistics(ae_output *o, const ae_stats *st, ae_error *err) {
+  ae_h5 *h = o->h;
+  const ae_stats_config *c = ae_stats_get_config(st);
+  size_t nch = ae_stats_nchannels(st), nb = ae_stats_nbins(st);
+  const out_attr a[] = {
+      F64("burn_in", c->burn_in),
+      F64("sample_interval", c->dt),
+      I64("psd_segment", c->segment),
+      F64("frequency_resolution", ae_stats_frequency(st, 1)),
+      F64("record_length", ae_stats_record_length(st)),
+      I64("samples", ae_stats_samples(st)),
+      I64("dropped_samples", ae_stats_dropped(st)),
+      I64("segments", ae_stats_segments(st)),
+      I64("batches", ae_stats_batches(st)),
+      F64("psd_relative_se", ae_stats_psd_relative_se(st)),
+      STR("window", "hann"),
+  };
+  int rc = ae_h5_group(h, "/statistics", err);
+  if (!rc) rc = put_attrs(h, "/statistics", a, COUNT(a), err);
+  if (!rc)
+    rc = put_strings(h, "/statistics/channels", nch, stats_name_of, st,
+                     "channel of each row of summary and psd (the trajectory's, without time)",
+                     err);
+  if (!rc) rc = put_strings(h, "/statistics/units", nch, stats_units_of, st, "units of each channel", err);
+  if (!rc)
+    rc = put_table(h, "/statistics/summary", STATS_CHANNELS, COUNT(STATS_CHANNELS), nch,
+                   stats_row, st, err);
+  if (!rc)
+    rc = put_table(h, "/statistics/crossings", CROSSING_CHANNELS, COUNT(CROSSING_CHANNELS),
+                   ae_stats_ncrossings(st), crossing_row, st, err);
+  double *buf = rc ? NULL : malloc((nb + nch * nb) * sizeof *buf);
+  if (!rc && !buf) rc = nomem(err, "/statistics/psd");
+  if (!rc) {
+    for (size_t k = 0; k < nb; k++) buf[k] = ae_stats_frequency(st, k);
+    for (size_t i = 0; i < nch; i++) memcpy(buf + nb + i * nb, ae_stats_psd(st, i), nb * sizeof *buf);
+    const ae_channel fch = {"frequency", "Hz", "frequency of each PSD bin, k/(psd_segment dt)"};
+    const ae_channel pch = {"psd", "channel units^2/Hz",
+                            "one-sided Welch PSD G(f), one row per channel (Hann, 50 % overlap)"};
+    rc = put_vector(h, "/statistics", &fch, nb, buf, err);
+    if (!rc) rc = put_matrix(h, "/statistics", &pch, nch, nb, buf + nb, err);
+  }
+  free(buf);
   return rc;
 }
 
@@ -749,4 +846,150 @@ int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err)
     snprintf(why, sizeof why, "%zu of %zu runs failed; the first (row %zu, value %.10g): %s", k,
              r->n_rows, first, r->rows[first].value, r->rows[first].error);
   return ae_output_close(o, k ? why : NULL, err);
+}
+
+/* ---------------------------------------------------------------- kind = random */
+
+static const ae_channel RANDOM_CHANNELS[] = {
+    {"mean", "output units", "value at the equilibrium in the undisturbed flow"},
+    {"std", "output units", "standard deviation, sqrt(c Sigma c^T) from the Lyapunov equation"},
+    {"std_frequency_domain", "output units", "sqrt of (1/pi) int_0^inf |H(i omega)|^2 d omega"},
+    {"std_rate", "output units/s", "standard deviation of the time derivative (inf: white-noise part)"},
+    {"nu0", "1/s", "Rice: up-crossing rate of the mean level, std_rate/(2 pi std)"},
+    {"peak_factor", "-", "Davenport: sqrt(2 ln nu0 T) + 0.5772/sqrt(2 ln nu0 T)"},
+    {"expected_max", "output units", "mean + peak_factor * std"},
+};
+
+static void random_row(const void *src, size_t i, double *row) {
+  const ae_random_output *o = ((const ae_random_result *)src)->out + i;
+  PUT_ROW(row, COUNT(RANDOM_CHANNELS), o->mean, o->std, o->std_freq, o->std_rate, o->nu0,
+          o->peak_factor, o->expected_max);
+}
+
+static const char *random_name_of(const void *src, size_t i) {
+  return ((const ae_random_result *)src)->out[i].name;
+}
+static const char *random_units_of(const void *src, size_t i) {
+  return ((const ae_random_result *)src)->out[i].units;
+}
+static const char *random_state_of(const void *src, size_t i) {
+  return ((const ae_random_result *)src)->state_name[i];
+}
+
+/* The predicted PSD on a log grid: NF frequencies from a hundredth of the slowest eigenvalue's
+ * |λ|/2π to ten times the fastest's. */
+enum { RANDOM_PSD_POINTS = 400 };
+
+static const ae_channel RANDOM_COMPARE_CHANNELS[] = {
+    {"scale", "-", "intensity factor on sigma_w and sigma_u"},
+    {"predicted_mean", "output units", "equilibrium value"},
+    {"predicted_std", "output units", "linear prediction, scale * std"},
+    {"measured_mean", "output units", "mean over the seeds of each run's mean"},
+    {"measured_mean_se", "output units", "its standard error from the seed-to-seed scatter"},
+    {"measured_std", "output units", "mean over the seeds of each run's std"},
+    {"measured_std_se", "output units", "its standard error, sd/sqrt(N) over the seeds"},
+    {"ratio", "-", "measured_std / predicted_std"},
+    {"departs", "-", "1: |measured - predicted std| > max(3 se, 3 % of predicted)"},
+    {"rice_rate_1sigma", "1/s", "Rice: up-crossings of the predicted mean + std (displacements)"},
+    {"rate_1sigma", "1/s", "measured mean rate of those up-crossings"},
+    {"rate_1sigma_se", "1/s", "its standard error over the seeds"},
+    {"rice_rate_2sigma", "1/s", "Rice: up-crossings of mean + 2 std"},
+    {"rate_2sigma", "1/s", "measured mean rate"},
+    {"rate_2sigma_se", "1/s", "its standard error over the seeds"},
+};
+
+static void random_compare_row(const void *src, size_t i, double *row) {
+  const ae_random_compare_row *w = ((const ae_random_compare_result *)src)->rows + i;
+  PUT_ROW(row, COUNT(RANDOM_COMPARE_CHANNELS), w->scale, w->predicted_mean, w->predicted_std,
+          w->measured_mean, w->measured_mean_se, w->measured_std, w->measured_std_se, w->ratio,
+          (double)w->departs, w->rice1, w->rate1, w->rate1_se, w->rice2, w->rate2, w->rate2_se);
+}
+
+static const char *random_compare_name_of(const void *src, size_t i) {
+  return ((const ae_random_compare_result *)src)->rows[i].name;
+}
+
+static int put_random_compare(ae_h5 *h, const ae_random_compare_result *c, ae_error *err) {
+  const out_attr a[] = {
+      I64("seeds", c->seeds),
+      I64("scales", c->n_scales),
+      F64("departure_scale", c->departure_scale),
+      F64("wall_seconds", c->wall_seconds),
+      STR("failure", c->status ? c->failure : ""),
+  };
+  int rc = ae_h5_group(h, "/random/compare", err);
+  if (!rc) rc = put_attrs(h, "/random/compare", a, COUNT(a), err);
+  if (!rc)
+    rc = put_table(h, "/random/compare/rows", RANDOM_COMPARE_CHANNELS,
+                   COUNT(RANDOM_COMPARE_CHANNELS), c->n_rows, random_compare_row, c, err);
+  if (!rc)
+    rc = put_strings(h, "/random/compare/outputs", c->n_rows, random_compare_name_of, c,
+                     "output of each row", err);
+  return rc;
+}
+
+int ae_output_random(const char *path, const ae_scenario *s, const ae_random_result *r,
+                     const ae_random_compare_result *cmp, ae_error *err) {
+  const ae_params *p = ae_scenario_params(s);
+  const out_attr own[] = {
+      F64("U", p->U),
+      F64("chord", p->chord),
+      STR("spectrum", p->gust_spectrum == AE_SPECTRUM_DRYDEN ? "dryden" : "von_karman"),
+      F64("sigma_w", p->gust_sigma_w),
+      F64("sigma_u", p->gust_sigma_u),
+      F64("length_scale_w", p->gust_sigma_w > 0 ? p->gust_L_w : NAN),
+      F64("length_scale_u", p->gust_sigma_u > 0 ? p->gust_L_u : NAN),
+  };
+  ae_h5 *h = NULL;
+  int rc = open_file(path, "random", s, r->aero_model, r->polar, own, COUNT(own), &h, err);
+  if (rc) return rc;
+  const out_attr a[] = {
+      F64("duration", r->duration),
+      I64("model_states", r->n_model),
+      I64("filter_states", r->n_filter),
+      I64("noise_inputs", r->m),
+      STR("noise_convention", "unit intensity white noise, E[n(t) n(t+tau)] = delta(tau)"),
+  };
+  size_t n = r->n, m = r->m, no = r->n_out;
+  rc = ae_h5_group(h, "/random", err);
+  if (!rc) rc = put_attrs(h, "/random", a, COUNT(a), err);
+  if (!rc) rc = put_table(h, "/random/outputs", RANDOM_CHANNELS, COUNT(RANDOM_CHANNELS), no, random_row, r, err);
+  if (!rc) rc = put_strings(h, "/random/output_names", no, random_name_of, r, "name of each output row", err);
+  if (!rc) rc = put_strings(h, "/random/output_units", no, random_units_of, r, "units of each output", err);
+  if (!rc) rc = put_strings(h, "/random/state_names", n, random_state_of, r, "states of the augmented system", err);
+  const ae_channel chA = {"A", "1/s", "system matrix of the augmented linear system (model states, then filters)"};
+  const ae_channel chB = {"B", "-", "white-noise input matrix (one column per turbulence component)"};
+  const ae_channel chS = {"covariance", "state units^2", "stationary state covariance Sigma (Lyapunov)"};
+  const ae_channel chC = {"C", "-", "output map y = C x (rows: outputs)"};
+  if (!rc) rc = put_matrix(h, "/random", &chA, n, n, r->A, err);
+  if (!rc) rc = put_matrix(h, "/random", &chB, n, m, r->B, err);
+  if (!rc) rc = put_matrix(h, "/random", &chS, n, n, r->Sigma, err);
+  if (!rc) rc = put_matrix(h, "/random", &chC, no, n, r->C, err);
+  double *buf = rc ? NULL : malloc((RANDOM_PSD_POINTS * (no + 1)) * sizeof *buf);
+  double complex *lam = rc ? NULL : malloc(n * sizeof *lam);
+  if (!rc && (!buf || !lam)) rc = nomem(err, "/random/psd");
+  if (!rc) rc = ae_linear_eigen(r->A, n, lam, NULL, err);
+  if (!rc) {
+    double lo = INFINITY, hi = 0;
+    for (size_t k = 0; k < n; k++) lo = fmin(lo, cabs(lam[k])), hi = fmax(hi, cabs(lam[k]));
+    lo = lo / (2 * M_PI) / 100, hi = hi / (2 * M_PI) * 10;
+    for (size_t k = 0; k < RANDOM_PSD_POINTS; k++)
+      buf[k] = lo * pow(hi / lo, (double)k / (RANDOM_PSD_POINTS - 1));
+    for (size_t i = 0; i < no; i++)
+      for (size_t k = 0; k < RANDOM_PSD_POINTS; k++)
+        buf[RANDOM_PSD_POINTS * (1 + i) + k] = ae_random_output_psd(r, i, buf[k]);
+    const ae_channel fch = {"psd_frequency", "Hz", "frequencies of the predicted PSD (log grid)"};
+    const ae_channel pch = {"psd", "output units^2/Hz",
+                            "predicted one-sided PSD G(f) = 2 |H(i 2 pi f)|^2, one row per output"};
+    rc = put_vector(h, "/random", &fch, RANDOM_PSD_POINTS, buf, err);
+    if (!rc) rc = put_matrix(h, "/random", &pch, no, RANDOM_PSD_POINTS, buf + RANDOM_PSD_POINTS, err);
+  }
+  free(buf);
+  free(lam);
+  if (!rc && cmp) rc = put_random_compare(h, cmp, err);
+  if (rc) {
+    ae_h5_abandon(h);
+    return rc;
+  }
+  return close_file(h, cmp && cmp->status ? cmp->failure : NULL, err);
 }

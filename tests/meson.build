@@ -22,6 +22,7 @@ unit_tests = {
   'motion' : 'test_motion.c',
   'dynamic_stall' : 'test_dynamic_stall.c',
   'viv' : 'test_viv.c',
+  'stats' : 'test_stats.c',
 }
 # White-box: they link the static aesim_core and may include its internal headers (src/).
 internal_inc = include_directories('../src')
@@ -30,6 +31,11 @@ foreach name, src : unit_tests
     include_directories : internal_inc)
   test(name, exe, env : test_env, timeout : 120)
 endforeach
+# The random-response test integrates several long turbulence records (about 20 s of CPU,
+# several times that under the sanitizers).
+test_random = executable('test_random', 'test_random.c', dependencies : aesim_dep,
+  include_directories : internal_inc)
+test('random', test_random, env : test_env, timeout : 400)
 
 bash = find_program('bash')
 test('scenarios', bash, args : [files('test_scenarios.sh'), aesim_exe, meson.project_source_root()],
@@ -48,7 +54,7 @@ test('plot', bash, args : [files('test_plot.sh'), aesim_exe, meson.project_sourc
   env : test_env, timeout : 120)
 
 # Every public header compiles on its own (built with the test programs).
-public_headers = ['api', 'channel', 'compare', 'error', 'events', 'gust', 'linear', 'model', 'output', 'polar', 'run', 'scenario', 'simulate', 'sweep', 'theodorsen']
+public_headers = ['api', 'channel', 'compare', 'error', 'events', 'gust', 'linear', 'model', 'output', 'polar', 'random', 'run', 'scenario', 'simulate', 'stats', 'sweep', 'theodorsen']
 foreach h : public_headers
   hdr_src = configure_file(input : 'header_test.c.in', output : 'header_' + h + '.c',
     configuration : {'H' : h})
