@@ -321,8 +321,9 @@ static int us_eval(const void *self, const ae_aero_in *in, ae_aero_out *out, dou
 
 /* model = oye: its extra output, the static separation point at α_e. */
 static const ae_channel OYE_CHANNELS[] = {
-    {"f_static", "-", "separation point f the static polar implies at alpha_eff"}};
-static size_t oye_nchannels(const void *self) { (void)self; return 1; }
+    {"f_static", "-", "separation point f the static polar implies at alpha_eff"},
+    {"cl_static", "-", "the static polar's lift coefficient at alpha_eff (cl is the dynamic one)"}};
+static size_t oye_nchannels(const void *self) { (void)self; return 2; }
 static const ae_channel *oye_channel(const void *self, size_t i) {
   (void)self;
   return &OYE_CHANNELS[i];
@@ -332,6 +333,8 @@ static void oye_channel_values(const void *self, const ae_aero_in *in, const ae_
   const us *u = self;
   (void)in;
   v[0] = ae_polar_separation(u->polar, &u->lift, out->alpha_eff);
+  ae_coeffs c;
+  v[1] = ae_polar_eval(u->polar, out->alpha_eff, &c, NULL) == 0 ? c.cl : NAN;
 }
 
 /* model = oye: the same Wagner/Küssner keys and states, and the separation lag. */

@@ -291,6 +291,20 @@ def main():
         synth_sweep(sweep_file)
         print("note: aesim has no sweep command yet: synthetic sweep file")
 
+    # the loop plot: a prescribed pitch through stall with the Oye model (the dynamic C_L
+    # overshoots the static maximum and the loop encloses an area)
+    loop_ini = path("loop.ini")
+    with open(loop_ini, "w") as fh:
+        fh.write("[structure]\nm = 1\ndofs = none\n[geometry]\nchord = 0.3\n[flow]\nU = 10\n"
+                 "[aero]\nmodel = oye\n[polar]\nfile = " + sc("polars/naca0012_sheldahl_re360k.csv") +
+                 "\n[motion]\ntarget = pitch\ntype = harmonic\nmean_deg = 10\namplitude_deg = 8\n"
+                 "reduced_frequency = 0.1\n[run]\nt_end = 6\noutput_interval = 0.002\n")
+    loop_run = path("loop.h5")
+    aesim("run", loop_ini, "-o", loop_run)
+    plot_ok("loop", lambda s: s["cycles"] >= 2 and s["cl_range"][1] > 1.0
+            and abs(s["cl_loop_area_rad"]) > 0.01,
+            "loop", loop_run)
+
     # the random plot: a short buffeting run (its /statistics) and the prediction
     rand_run, rand_pred = path("buffet.h5"), path("buffet_random.h5")
     aesim("run", sc("turbulence_buffeting.ini"), "--set", "run.t_end=25", "-o", rand_run)

@@ -28,6 +28,8 @@ COMMANDS = {
                          " against U/U_vc, St U/D drawn (aesim sweep file of a vortex model)"),
     "griffin": ("griffin", "Griffin plot: heave amplitude x/D against the Scruton number"
                            " (aesim sweep file over damping or mass)"),
+    "loop": ("loop", "C_L, C_D, C_M against the angle of attack over the last cycles beside"
+                     " the static polar (aesim run file, e.g. a prescribed pitch)"),
     "random": ("randomplot", "a run's PSD, level crossings and histogram against the linear"
                              " random prediction (aesim run file + aesim random file)"),
 }
