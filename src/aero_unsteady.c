@@ -62,7 +62,8 @@ typedef struct us {
 enum { K_WAGNER_A, K_WAGNER_B, K_KUSSNER_A, K_KUSSNER_B, K_THEORY, NKEYS };
 static const char *const THEORY_CHOICES[] = {"exact", "classical", NULL};
 /* model = oye: the Wagner/Küssner keys, then its own. */
-enum { K_OYE_TF = 4, NKEYS_OYE };
+enum { K_OYE_TF = 4, K_OYE_LIFT_LINE, NKEYS_OYE };
+static const char *const LIFT_LINE_CHOICES[] = {"table", "file", NULL};
 static const ae_key_spec KEYS[NKEYS] = {
     {"wagner_A", AE_KEY_LIST, "0.165, 0.335", "-",
      "Wagner function phi(s) = 1 - sum A_i exp(-b_i s), s = U t/b (b the semichord): the A_i "
@@ -130,6 +131,17 @@ static int us_create_model(const ae_aero_setup *setup, int oye, void **self, ae_
   if (oye) {
     u->tf = k[K_OYE_TF].num;
     int rc2 = ae_polar_summarize(u->polar, &u->lift, err);
+    const ae_polar_info *pi = ae_polar_get_info(u->polar);
+    if (!rc2 && k[K_OYE_LIFT_LINE].integer == 1) {
+      /* The file's own constants, as OpenFAST's unsteady aerodynamics takes them. */
+      if (!pi->has_ua || !isfinite(pi->ua_alpha0_deg) || !(pi->ua_c_nalpha > 0))
+        rc2 = ae_error_set(err, AE_ERR_INPUT, NULL, 0, "aero.oye_lift_line",
+                           "oye_lift_line = file needs an OpenFAST polar file with an "
+                           "unsteady-aerodynamics block (alpha0, C_nalpha); %s has none",
+                           ae_polar_name(u->polar));
+      else
+        u->lift.alpha0_lin_deg = pi->ua_alpha0_deg, u->lift.cl_alpha = pi->ua_c_nalpha;
+    }
     if (!rc2 && !isfinite(u->lift.cl_alpha))
       rc2 = ae_error_set(err, AE_ERR_INPUT, NULL, 0, "aero.model",
                          "model = oye needs a lift line: the polar has no zero-lift angle "
@@ -351,6 +363,11 @@ static const ae_key_spec OYE_KEYS[NKEYS_OYE] = {
                   "time constant of the separation lag in semichord times b/V (the "
                   "Beddoes-Leishman T_f; Oye 1991 used about 4 chords, 8 semichords)",
                   AE_KEY_POS, NULL},
+    [K_OYE_LIFT_LINE] = {"oye_lift_line", AE_KEY_CHOICE, "table", "-",
+                         "the attached lift line behind f(alpha): table (derived from the "
+                         "polar's own rows; aesim polar prints it) or file (an OpenFAST "
+                         "file's unsteady block: alpha0 and C_nalpha as the line's zero and "
+                         "slope)", 0, LIFT_LINE_CHOICES},
 };
 
 const ae_aero_model ae_aero_unsteady = {

@@ -145,8 +145,52 @@ static void test_stall_flutter_needs_the_lag(void) {
   CHECK(torsional_crossings("unsteady", &Uw) == 0, "model = unsteady: no torsional instability (no separation lag)");
 }
 
+/* oye_lift_line = file takes an OpenFAST file's own alpha0 and C_nalpha: f(α) changes, the
+ * steady lift stays the table's (the model is written as a correction to it). */
+static void test_file_lift_line(void) {
+  const char *text = "[structure]\nm = 1\ndofs = none\n[geometry]\nchord = 0.3\n[flow]\nU = 10\n"
+                     "alpha0_deg = 5\n[aero]\nmodel = oye\n[polar]\nfile = polars/nrel5mw_du40_a17.dat\n"
+                     "[run]\nt_end = 1\n";
+  double f[2], cl[2];
+  for (int k = 0; k < 2; k++) {
+    const char *set[] = {k ? "aero.oye_lift_line=file" : "aero.oye_lift_line=table"};
+    built b = build(text, set, 1);
+    size_t n = ae_model_nstates(b.m);
+    double *y = calloc(n, sizeof *y), *out = calloc(ae_model_noutputs(b.m), sizeof *out);
+    ae_error err;
+    ae_model_initial_state(b.m, y, &err);
+    ae_model_outputs(b.m, 0.0, y, out, &err);
+    f[k] = out[channel(b.m, "f_static")];
+    cl[k] = out[channel(b.m, "cl")];
+    free(y);
+    free(out);
+    unbuild(&b);
+  }
+  /* the file's line: C_L = 7.4888 (α + 3.2°) ((1 + √f)/2)² at C_L(5°) = 0.841 */
+  double q = 0.841 / (7.4888 * (5 + 3.2) * DEG), want = pow(2 * sqrt(q) - 1, 2);
+  CHECK_CLOSE(f[1], want, 1e-9, 0, "oye_lift_line = file: f(5 deg) from the file's alpha0 and C_nalpha");
+  CHECK(fabs(f[0] - f[1]) > 0.01, "the table's own lift line gives another f(5 deg)");
+  CHECK_CLOSE(cl[1], 0.841, 0, 1e-12, "either way the steady C_L is the table's 0.841");
+  CHECK_CLOSE(cl[0], 0.841, 0, 1e-12, "(table lift line)");
+  ae_scenario *s = NULL;
+  ae_error err;
+  ae_polar *p = NULL;
+  ae_model *m = NULL;
+  int rc = ae_scenario_parse("x.ini", "[structure]\nm = 1\ndofs = none\n[geometry]\nchord = 0.3\n"
+                             "[flow]\nU = 10\n[aero]\nmodel = oye\noye_lift_line = file\n"
+                             "[polar]\nmodel = linear\n[run]\nt_end = 1\n", ".", NULL, 0, &s, &err);
+  if (!rc) rc = ae_scenario_make_polar(s, &p, &err);
+  if (!rc) rc = ae_model_create(ae_scenario_params(s), p, &m, &err);
+  CHECK(rc == AE_ERR_INPUT && strstr(err.key, "oye_lift_line") && strstr(err.msg, "OpenFAST"),
+        "oye_lift_line = file without an OpenFAST unsteady block is refused, naming the key");
+  ae_model_free(m);
+  ae_polar_free(p);
+  ae_scenario_free(s);
+}
+
 int main(void) {
   test_steady_is_static();
+  test_file_lift_line();
   test_attached_is_wagner();
   test_stall_flutter_needs_the_lag();
   return check_done();

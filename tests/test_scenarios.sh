@@ -99,5 +99,16 @@ ok = all(v is not None for v in up + dn) and up[0] <= 5.0 <= up[1] and dn[0] <= 
 sys.exit(0 if ok else 1)
 " && { echo "ok   chimney lock-in band and hysteresis from aesim sweep"; pass=$((pass + 1)); } || { echo "FAIL chimney lock-in band from aesim sweep"; fail=$((fail + 1)); }
 
+# Stall flutter in a speed sweep: decaying below the Oye model's linear onset (13.97 m/s),
+# limit cycles above it whose amplitude grows with the speed.
+"$AESIM" sweep "$SRC/scenarios/naca0012_stall_flutter.ini" --param flow.U=12:18:4 \
+    -o "$T/sf_sweep.h5" --json | $PY -c "
+import json, sys
+r = json.load(sys.stdin)['rows']
+v = [x['verdict'] for x in r]; a = [x['amplitude']['theta'] for x in r]
+print('stall flutter sweep: ' + ', '.join('%g m/s %s %.3g deg' % (x['value'], x['verdict'], 57.29578 * x['amplitude']['theta']) for x in r))
+sys.exit(0 if v == ['decaying', 'limit_cycle', 'limit_cycle', 'limit_cycle'] and a[1] < a[2] < a[3] else 1)
+" && { echo "ok   stall flutter onset between 12 and 14 m/s and growing cycles in aesim sweep"; pass=$((pass + 1)); } || { echo "FAIL stall flutter sweep"; fail=$((fail + 1)); }
+
 echo "$pass checks, $fail failed"
 [ $fail -eq 0 ]
