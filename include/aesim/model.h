@@ -3,7 +3,8 @@
  *
  * The dof table (ae_model_dof) lists the structural degrees of freedom the model carries:
  * heave x and pitch θ always (a locked one stays at 0 and is inactive), sway y when it
- * moves. The state table (ae_model_state) lists every state with its name, units, owner and
+ * moves or is driven. A dof driven by a [motion] is not integrated: its states stay at 0
+ * and inactive, and the motion gives its q, q̇, q̈ (channels NAME_prescribed). The state table (ae_model_state) lists every state with its name, units, owner and
  * whether it moves. The layout is
  *   y[0 .. n−1]      the dofs' displacements q, in dof-table order (x, θ[, y])
  *   y[n .. 2n−1]     their rates q̇
