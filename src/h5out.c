@@ -40,6 +40,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 /* Rows buffered per table before a write; also the dataset chunk length. */
@@ -61,6 +63,7 @@ struct ae_h5 {
   hid_t file;
   char *final_path;
   char *temp_path;
+  size_t temp_size;
   ae_h5_table *tables;
 };
 
@@ -74,7 +77,13 @@ typedef struct hdf5_detail {
  * root cause, e.g. "unable to open file: ... errno = 2 ...". */
 static herr_t keep_innermost(unsigned n, const H5E_error2_t *e, void *data) {
   hdf5_detail *d = data;
-  if (n == 0 && e && e->desc) snprintf(d->text, sizeof d->text, "%s", e->desc);
+  if (n != 0 || !e || !e->desc) return 0;
+  /* The sec2 driver's text is a multi-line dump (time, buffer address, sizes) around the
+   * one thing a user needs, "error message = 'No space left on device'": keep just that. */
+  const char *m = strstr(e->desc, "error message = '");
+  const char *end = m ? strchr(m + 17, '\'') : NULL;
+  if (m && end) snprintf(d->text, sizeof d->text, "%.*s", (int)(end - m - 17), m + 17);
+  else snprintf(d->text, sizeof d->text, "%s", e->desc);
   return 0;
 }
 
@@ -97,9 +106,10 @@ static int io_fail(const ae_h5 *h, ae_error *err, const char *fmt, ...) {
   hdf5_detail d;
   take_hdf5_detail(&d);
   if (d.text[0])
-    return ae_error_set(err, AE_ERR_IO, NULL, 0, NULL, "%s in '%s' (HDF5: %s)", what,
-                        h->temp_path, d.text);
-  return ae_error_set(err, AE_ERR_IO, NULL, 0, NULL, "%s in '%s'", what, h->temp_path);
+    return ae_error_set(err, AE_ERR_IO, NULL, 0, NULL, "%s in '%s', the temporary file of "
+                        "'%s' (HDF5: %s)", what, h->temp_path, h->final_path, d.text);
+  return ae_error_set(err, AE_ERR_IO, NULL, 0, NULL, "%s in '%s', the temporary file of '%s'",
+                      what, h->temp_path, h->final_path);
 }
 
 static int input_fail(ae_error *err, const char *what) {
@@ -241,27 +251,132 @@ static int write_root_header(ae_h5 *h, ae_error *err) {
   return 0;
 }
 
-static hid_t create_file(const char *path, int *saved_errno) {
+/* What an existing output path is, for a refusal: aesim replaces only regular files. */
+static const char *file_kind(mode_t m) {
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISLNK(m)) return "a symbolic link";
+  if (S_ISFIFO(m)) return "a FIFO";
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISSOCK(m)) return "a socket";
+  return "not a regular file";
+}
+
+int ae_h5_check_target(const char *final_path, const char *const *inputs, size_t n_inputs,
+                       ae_error *err) {
+  if (!final_path || !final_path[0])
+    return ae_error_set(err, AE_ERR_INPUT, "output path", 0, NULL, "the output path is empty");
+  struct stat st;
+  /* lstat, not stat: a link at the output path is refused rather than followed. rename()
+   * would only replace the link itself, but a user who points -o at a link most likely
+   * means its target, and silently breaking the link is not what they asked for. */
+  if (lstat(final_path, &st) != 0) {
+    if (errno == ENOENT) return AE_OK; /* a new file; a missing directory fails at create */
+    return ae_error_set(err, AE_ERR_IO, NULL, 0, NULL, "cannot examine output path '%s': %s",
+                        final_path, strerror(errno));
+  }
+  if (!S_ISREG(st.st_mode))
+    return ae_error_set(err, AE_ERR_IO, NULL, 0, NULL,
+                        "output path '%s' is %s: aesim writes (and replaces) regular files "
+                        "only", final_path, file_kind(st.st_mode));
+  for (size_t i = 0; i < n_inputs; i++) {
+    struct stat in;
+    if (!inputs[i] || !inputs[i][0] || stat(inputs[i], &in) != 0) continue;
+    if (in.st_dev == st.st_dev && in.st_ino == st.st_ino)
+      return ae_error_set(err, AE_ERR_INPUT, "output path", 0, NULL,
+                          "'%s' is the input file '%s': writing the result there "
+                          "would destroy the input; give another output path", final_path,
+                          inputs[i]);
+  }
+  return AE_OK;
+}
+
+/* The directory part of path ("." when it has none), into buf. */
+static int directory_of(const char *path, char *buf, size_t size) {
+  const char *slash = strrchr(path, '/');
+  int n;
+  if (!slash) n = snprintf(buf, size, ".");
+  else if (slash == path) n = snprintf(buf, size, "/");
+  else n = snprintf(buf, size, "%.*s", (int)(slash - path), path);
+  return n < 0 || (size_t)n >= size ? -1 : 0;
+}
+
+/* Create a fresh temporary file next to FINAL. The name is unpredictable and the file is
+ * created exclusively: H5F_ACC_EXCL makes the sec2 driver open(O_CREAT | O_EXCL), which
+ * fails on any existing name, a planted symbolic link included (POSIX: O_EXCL does not
+ * follow links), so no file but one this call created is ever written. The sec2 driver is
+ * set explicitly so that no environment or default can substitute another driver. The name
+ * is short and fixed-length (not FINAL.partial), so a FINAL of up to NAME_MAX bytes still
+ * has a temporary name that fits. */
+static hid_t create_exclusive(ae_h5 *h, const char *dir, int *saved_errno) {
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   if (fapl < 0) return fapl;
   /* STRONG: H5Fclose closes the file even if an object id were still open (the default
    * would keep it open and unflushed), so what ae_h5_close syncs and renames is final. */
-  if (H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0) {
+  if (H5Pset_fapl_sec2(fapl) < 0 || H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0) {
     H5Pclose(fapl);
     return -1;
   }
-  errno = 0;
-  hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-  *saved_errno = errno;
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  /* Seed from time, pid and this handle's address: distinct per process and per call
+   * without any global counter (the library keeps no mutable global state). */
+  uint64_t x = (uint64_t)ts.tv_nsec ^ ((uint64_t)ts.tv_sec << 20) ^
+               ((uint64_t)getpid() << 40) ^ (uint64_t)(uintptr_t)h;
+  static const char alphabet[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  hid_t f = -1;
+  for (int attempt = 0; attempt < 100; attempt++) {
+    char tag[11];
+    for (int i = 0; i < 10; i++) {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17; /* xorshift64 */
+      tag[i] = alphabet[x % (sizeof alphabet - 1)];
+    }
+    tag[10] = '\0';
+    snprintf(h->temp_path, h->temp_size, "%s/.aesim-%s.partial", dir, tag);
+    errno = 0;
+    f = H5Fcreate(h->temp_path, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
+    *saved_errno = errno;
+    if (f >= 0) break;
+    if (*saved_errno != EEXIST) {
+      /* The exclusive open may have succeeded and the first write failed (a full disk):
+       * then the name is ours (anyone else's file would have made the open fail with
+       * EEXIST) and must not be left behind. */
+      struct stat st;
+      if (lstat(h->temp_path, &st) == 0 && S_ISREG(st.st_mode)) unlink(h->temp_path);
+      break;
+    }
+    H5Eclear2(H5E_DEFAULT);
+  }
   H5Pclose(fapl);
   return f;
+}
+
+/* The file HDF5 has open is the regular file at temp_path with one link: a last guard
+ * against anything having replaced the name between create and use. */
+static int check_created(ae_h5 *h) {
+  int *fd = NULL;
+  struct stat a, b;
+  if (H5Fget_vfd_handle(h->file, H5P_DEFAULT, (void **)&fd) < 0 || !fd) return -1;
+  if (fstat(*fd, &a) != 0 || lstat(h->temp_path, &b) != 0) return -1;
+  return S_ISREG(a.st_mode) && a.st_nlink == 1 && a.st_dev == b.st_dev && a.st_ino == b.st_ino
+             ? 0
+             : -1;
 }
 
 int ae_h5_create(const char *final_path, ae_h5 **out, ae_error *err) {
   if (!out) return input_fail(err, "ae_h5_create: out is NULL");
   *out = NULL;
   if (!final_path || !final_path[0]) return input_fail(err, "ae_h5_create: empty output path");
+  int rc = ae_h5_check_target(final_path, NULL, 0, err);
+  if (rc) return rc;
 
+  /* HDF5 1.10's H5Fclose frees its file structure even when the close fails (a full disk)
+   * but keeps the id, and the library's exit-time cleanup (H5_term_library) then closes the
+   * dangling id again and crashes. Without the exit handler nothing is lost: every file is
+   * closed by ae_h5_close or ae_h5_abandon, and the OS closes what a failed close leaves.
+   * This only takes effect before HDF5's first use in the process (the aesim program's
+   * case); afterwards it is a no-op. Process-global, like H5Eset_auto2 below. */
+  H5dont_atexit();
   /* Failures are reported through ae_error; HDF5's own printing would duplicate them on
    * stderr. Process-global, see the comment at the top of this file. */
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
@@ -271,29 +386,41 @@ int ae_h5_create(const char *final_path, ae_h5 **out, ae_error *err) {
   h->file = H5I_INVALID_HID;
   size_t n = strlen(final_path);
   h->final_path = dup_string(final_path);
-  h->temp_path = malloc(n + sizeof ".partial");
-  if (!h->final_path || !h->temp_path) {
+  h->temp_size = n + 64;
+  h->temp_path = malloc(h->temp_size);
+  char *dir = malloc(n + 2);
+  if (!h->final_path || !h->temp_path || !dir || directory_of(final_path, dir, n + 2)) {
+    free(dir);
     free_handle(h);
     return nomem(err, "HDF5 file path");
   }
-  memcpy(h->temp_path, final_path, n);
-  memcpy(h->temp_path + n, ".partial", sizeof ".partial");
-
   int saved_errno = 0;
-  h->file = create_file(h->temp_path, &saved_errno);
+  h->file = create_exclusive(h, dir, &saved_errno);
   if (h->file < 0) {
-    int rc;
     if (saved_errno != 0) {
       H5Eclear2(H5E_DEFAULT);
-      rc = ae_error_set(err, AE_ERR_IO, NULL, 0, NULL, "cannot create HDF5 file '%s': %s",
-                        h->temp_path, strerror(saved_errno));
+      rc = ae_error_set(err, AE_ERR_IO, NULL, 0, NULL,
+                        "cannot create a temporary file in '%s' for '%s': %s", dir, final_path,
+                        strerror(saved_errno));
     } else {
       rc = io_fail(h, err, "cannot create HDF5 file");
     }
+    free(dir);
     free_handle(h);
     return rc;
   }
-  int rc = write_root_header(h, err);
+  free(dir);
+  if (check_created(h) != 0) {
+    H5Fclose(h->file);
+    H5Eclear2(H5E_DEFAULT);
+    /* Not unlinked: whatever is at the name now is not ours. */
+    rc = ae_error_set(err, AE_ERR_IO, NULL, 0, NULL,
+                      "the temporary file '%s' was replaced while it was being created; "
+                      "nothing written", h->temp_path);
+    free_handle(h);
+    return rc;
+  }
+  rc = write_root_header(h, err);
   if (rc != 0) {
     ae_h5_abandon(h);
     return rc;

@@ -2,9 +2,10 @@
  * layout of each kind of file is the output module's (output.c); this layer provides the
  * file protocol, groups, attributes, fixed datasets and streamed tables it is made of.
  *
- * A file is written under a temporary name (FINAL.partial) and renamed to FINAL only by
- * ae_h5_close(..., AE_H5_COMPLETE); an interrupted run therefore never leaves a file at
- * FINAL that looks complete. ae_h5_close(..., AE_H5_FAILED, msg) still renames it, but with
+ * A file is written under a temporary name in FINAL's directory, `.aesim-XXXXXXXXXX.partial`
+ * (unpredictable, created exclusively: never an existing file or a planted link), and
+ * renamed to FINAL only by ae_h5_close; a killed run therefore never leaves a file at FINAL
+ * that looks complete. FINAL itself must be absent or a regular file (ae_h5_check_target). ae_h5_close(..., AE_H5_FAILED, msg) still renames it, but with
  * the root attribute status = "failed" and failure = msg, so a reader can always tell.
  * ae_h5_abandon() removes the temporary file (used when nothing should be written).
  *
@@ -27,8 +28,16 @@ typedef enum ae_h5_status { AE_H5_COMPLETE = 0, AE_H5_FAILED = 1 } ae_h5_status;
 typedef struct ae_h5 ae_h5;
 typedef struct ae_h5_table ae_h5_table;
 
-/* Create FINAL.partial (truncating it), with the root attributes every aesim file has
- * from its first byte: schema_version, status = "incomplete", program and version. */
+/* Refuse an output path that cannot be written safely: AE_ERR_IO when FINAL exists and is
+ * not a regular file (a directory, FIFO, device, socket or symbolic link: replacing it
+ * would destroy it, e.g. -o /dev/null as root), AE_ERR_INPUT when it is one of the n_inputs
+ * files (same device and inode: the scenario, its polar or gust file). */
+int ae_h5_check_target(const char *final_path, const char *const *inputs, size_t n_inputs,
+                       ae_error *err);
+
+/* Check FINAL (ae_h5_check_target, no inputs), then create the temporary file, with the
+ * root attributes every aesim file has from its first byte: schema_version, status =
+ * "incomplete", program and version. */
 int ae_h5_create(const char *final_path, ae_h5 **out, ae_error *err);
 
 /* Create a group (and missing parents), e.g. "/linear/modes". */
@@ -69,7 +78,7 @@ int ae_h5_close(ae_h5 *h, ae_h5_status status, const char *msg, ae_error *err);
 /* Close and delete the temporary file; FINAL is untouched. h is freed. */
 void ae_h5_abandon(ae_h5 *h);
 
-/* The temporary path in use (FINAL.partial). */
+/* The temporary path in use (DIR/.aesim-XXXXXXXXXX.partial). */
 const char *ae_h5_temp_path(const ae_h5 *h);
 
 #endif

@@ -3,7 +3,7 @@
  * Each kind of file (run, linear, compare, sweep) is described here and nowhere else: its
  * root attributes, its groups, and its tables and datasets as declared channels (ae_channel:
  * name, units, description) with a function that gives row i of them. A handful of generic
- * writers turn those declarations into HDF5 through h5out (which owns the FINAL.partial /
+ * writers turn those declarations into HDF5 through h5out (which owns the temporary file /
  * status / rename protocol); the kinds differ only in what they declare.
  *
  * run and sweep files are written while their runs go (output_stream.h: a run's trajectory
@@ -156,16 +156,25 @@ static int put_strings(ae_h5 *h, const char *path, size_t n, out_str_fn str_of, 
   return rc;
 }
 
-/* Create FINAL.partial with every root attribute: the file layer's schema_version, status,
+/* Check the path (ae_output_check_path), create the temporary file with every root attribute: the file layer's schema_version, status,
  * program and version (ae_h5_create), then what the file is and where it came from (kind,
  * the scenario; aero_model and polar unless NULL), then the kind's own attributes. The one
  * place a root attribute is written, so all kinds say the same things the same way. */
+int ae_output_check_path(const char *path, const ae_scenario *s, ae_error *err) {
+  const ae_params *p = ae_scenario_params(s);
+  const char *inputs[3] = {ae_scenario_path(s), NULL, NULL};
+  if (p->polar_model == AE_POLAR_TABLE) inputs[1] = p->polar_file;
+  if (p->gust_type == AE_GUST_FILE) inputs[2] = p->gust_file;
+  return ae_h5_check_target(path, inputs, COUNT(inputs), err);
+}
+
 static int open_file(const char *path, const char *kind, const ae_scenario *s,
                      const char *aero_model, const char *polar, const out_attr *own, size_t n_own,
                      ae_h5 **out, ae_error *err) {
   *out = NULL;
   ae_h5 *h = NULL;
-  int rc = ae_h5_create(path, &h, err);
+  int rc = ae_output_check_path(path, s, err);
+  if (!rc) rc = ae_h5_create(path, &h, err);
   if (rc) return rc;
   const out_attr common[] = {
       STR("kind", kind),

@@ -103,18 +103,21 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   copy_events(res, ev);
   ae_error foot_err;
   int foot_rc = ae_output_run_finish(out, res, ev, &foot_err);
+  int written;
   if (run_rc == AE_OK && foot_rc == AE_OK) {
     rc = ae_output_close(out, NULL, err);
+    written = rc == AE_OK;
   } else {
     char msg[1200];
     ae_error_format(run_rc ? &run_err : &foot_err, msg, sizeof msg);
     rc = run_rc ? run_rc : foot_rc;
     if (err) *err = run_rc ? run_err : foot_err;
     ae_error tmp;
-    ae_output_close(out, msg, &tmp);
+    /* A failed close (the disk is full) removes the file: then none is claimed. */
+    written = ae_output_close(out, msg, &tmp) == AE_OK;
   }
   out = NULL;
-  snprintf(res->output_path, sizeof res->output_path, "%s", path);
+  if (written) snprintf(res->output_path, sizeof res->output_path, "%s", path);
 done:
   ae_events_free(ev);
   res->status = rc;

@@ -32,6 +32,8 @@ test('scenarios', bash, args : [files('test_scenarios.sh'), aesim_exe, meson.pro
   env : test_env, timeout : 300)
 test('cli', bash, args : [files('test_cli.sh'), aesim_exe, meson.project_source_root()],
   env : test_env, timeout : 120)
+test('output_faults', bash, args : [files('test_output_faults.sh'), aesim_exe,
+  meson.project_source_root()], env : test_env, timeout : 120)
 test('cli_events', bash, args : [files('test_cli_events.sh'), aesim_exe,
   meson.project_source_root()], env : test_env, timeout : 120)
 

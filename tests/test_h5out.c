@@ -122,9 +122,13 @@ static void write_main_file(const char *final_path) {
   if (!h) return;
   const char *tmp = ae_h5_temp_path(h);
   char want_tmp[256];
-  snprintf(want_tmp, sizeof want_tmp, "%s.partial", final_path);
-  CHECK(tmp && strcmp(tmp, want_tmp) == 0, "temp path is FINAL.partial");
-  CHECK(exists(want_tmp) && !exists(final_path), "while open only FINAL.partial exists");
+  snprintf(want_tmp, sizeof want_tmp, "%s", tmp ? tmp : "");
+  char prefix[128];
+  path_in_dir(prefix, sizeof prefix, ".aesim-");
+  CHECK(tmp && !strncmp(tmp, prefix, strlen(prefix)) && strlen(tmp) == strlen(prefix) + 18 &&
+            !strcmp(tmp + strlen(tmp) - 8, ".partial"),
+        "temp path is DIR/.aesim-XXXXXXXXXX.partial, in FINAL's directory");
+  CHECK(exists(want_tmp) && !exists(final_path), "while open only the temporary file exists");
 
   CHECK(ae_h5_attr_string(h, "/", "scenario", "first", &err) == 0, "root string attribute");
   CHECK(ae_h5_attr_string(h, "/", "scenario", "flutter-2dof", &err) == 0,
@@ -184,7 +188,7 @@ static void write_main_file(const char *final_path) {
   rc = ae_h5_close(h, AE_H5_COMPLETE, NULL, &err);
   CHECK(rc == 0, rc == 0 ? "close COMPLETE" : err.msg);
   CHECK(exists(final_path), "FINAL exists after close");
-  CHECK(!exists(want_tmp), "FINAL.partial gone after close");
+  CHECK(!exists(want_tmp), "temporary file gone after close");
 }
 
 static void check_table(hid_t f) {
@@ -402,17 +406,17 @@ static void test_failed_close(void) {
 static void test_abandon(void) {
   char final_path[128], tmp[160];
   path_in_dir(final_path, sizeof final_path, "abandoned.h5");
-  snprintf(tmp, sizeof tmp, "%s.partial", final_path);
   ae_error err;
   ae_h5 *h = NULL;
   CHECK(ae_h5_create(final_path, &h, &err) == 0, "create file to abandon");
+  snprintf(tmp, sizeof tmp, "%s", h ? ae_h5_temp_path(h) : "");
   ae_h5_table *t = NULL;
   ae_h5_table_create(h, "/ts", channels, 3, &t, &err);
   double row[3] = {1, 2, 3};
   for (int i = 0; i < 2000; i++) ae_h5_table_append(t, row, &err);
   CHECK(exists(tmp), "temp file exists before abandon");
   ae_h5_abandon(h);
-  CHECK(!exists(final_path) && !exists(tmp), "abandon leaves neither FINAL nor FINAL.partial");
+  CHECK(!exists(final_path) && !exists(tmp), "abandon leaves neither FINAL nor the temporary file");
   ae_h5_abandon(NULL);
 }
 
@@ -431,24 +435,105 @@ static void test_errors(void) {
         "ae_h5_close(NULL) is AE_ERR_INPUT");
   CHECK(ae_h5_create(NULL, &h, &err) == AE_ERR_INPUT, "NULL path is AE_ERR_INPUT");
 
-  /* A rename that fails (FINAL is a non-empty directory) must not leave the temp file
-   * and must not produce FINAL. */
+  /* A directory at FINAL is refused at create, before anything is written. */
   char blocked[128], inner[160], tmp[160];
   path_in_dir(blocked, sizeof blocked, "blocked.h5");
   snprintf(inner, sizeof inner, "%s/keep", blocked);
-  snprintf(tmp, sizeof tmp, "%s.partial", blocked);
   CHECK(mkdir(blocked, 0700) == 0, "make blocking directory");
   FILE *fp = fopen(inner, "w");
   if (fp) fclose(fp);
   h = NULL;
-  CHECK(ae_h5_create(blocked, &h, &err) == 0, "create with FINAL blocked");
+  rc = ae_h5_create(blocked, &h, &err);
+  CHECK(rc == AE_ERR_IO && !h && strstr(err.msg, "is a directory"), "a directory at FINAL is refused");
+  printf("     (message: %s)\n", err.msg);
+  struct stat sb;
+  CHECK(stat(blocked, &sb) == 0 && S_ISDIR(sb.st_mode), "FINAL left untouched");
+
+  /* A rename that fails (FINAL became a non-empty directory after create) must not leave
+   * the temp file and must not produce FINAL. */
+  char late[128];
+  path_in_dir(late, sizeof late, "late.h5");
+  h = NULL;
+  CHECK(ae_h5_create(late, &h, &err) == 0 && h, "create, then block FINAL");
   if (!h) return;
+  snprintf(tmp, sizeof tmp, "%s", ae_h5_temp_path(h));
+  snprintf(inner, sizeof inner, "%s/keep", late);
+  mkdir(late, 0700);
+  fp = fopen(inner, "w");
+  if (fp) fclose(fp);
   rc = ae_h5_close(h, AE_H5_COMPLETE, NULL, &err);
   CHECK(rc == AE_ERR_IO && strstr(err.msg, "rename"), "failed rename is AE_ERR_IO");
   printf("     (message: %s)\n", err.msg);
   CHECK(!exists(tmp), "temp file removed after a failed close");
+  CHECK(stat(late, &sb) == 0 && S_ISDIR(sb.st_mode), "FINAL left untouched");
+
+  /* FIFO and symbolic link at FINAL: refused, and the target of the link is not touched. */
+  char fifo[128], link[128], target[128];
+  path_in_dir(fifo, sizeof fifo, "fifo.h5");
+  path_in_dir(link, sizeof link, "link.h5");
+  path_in_dir(target, sizeof target, "precious.txt");
+  CHECK(mkfifo(fifo, 0600) == 0, "make a FIFO");
+  h = NULL;
+  rc = ae_h5_create(fifo, &h, &err);
+  CHECK(rc == AE_ERR_IO && !h && strstr(err.msg, "a FIFO"), "a FIFO at FINAL is refused");
+  printf("     (message: %s)\n", err.msg);
+  CHECK(stat(fifo, &sb) == 0 && S_ISFIFO(sb.st_mode), "the FIFO is still a FIFO");
+  fp = fopen(target, "w");
+  if (fp) {
+    fputs("keep me\n", fp);
+    fclose(fp);
+  }
+  CHECK(symlink(target, link) == 0, "make a symbolic link");
+  h = NULL;
+  rc = ae_h5_create(link, &h, &err);
+  CHECK(rc == AE_ERR_IO && !h && strstr(err.msg, "symbolic link"), "a link at FINAL is refused");
+  printf("     (message: %s)\n", err.msg);
+  CHECK(stat(target, &sb) == 0 && sb.st_size == 8, "the link's target is untouched");
+
+  /* The output naming an input (same inode, through another spelling of the path). */
+  char other[160];
+  path_in_dir(other, sizeof other, "./precious.txt");
+  const char *inputs[1] = {target};
+  rc = ae_h5_check_target(other, inputs, 1, &err);
+  CHECK(rc == AE_ERR_INPUT && strstr(err.msg, "input file"), "an output naming an input is refused");
+  printf("     (message: %s)\n", err.msg);
+
+  /* A FINAL name of 250 bytes: the temporary name does not grow with it. */
+  char longname[300], longpath[400];
+  memset(longname, 'n', 247);
+  snprintf(longname + 247, sizeof longname - 247, ".h5");
+  path_in_dir(longpath, sizeof longpath, longname);
+  h = NULL;
+  rc = ae_h5_create(longpath, &h, &err);
+  CHECK(rc == 0 && h, "a 250-byte file name can be written");
+  if (h) CHECK(ae_h5_close(h, AE_H5_COMPLETE, NULL, &err) == 0 && exists(longpath),
+               "and renamed into place");
+}
+
+/* A link planted at a temporary name: aesim's names are unpredictable, so a test cannot
+ * plant one where ae_h5_create will look. It checks instead the guarantee the protocol
+ * rests on: HDF5's exclusive create (sec2, H5F_ACC_EXCL: open with O_CREAT | O_EXCL) over
+ * a planted link fails and leaves the link's target untouched. */
+static void test_planted_link(void) {
+  char target[128], planted[128];
+  path_in_dir(target, sizeof target, "victim.txt");
+  path_in_dir(planted, sizeof planted, ".aesim-planted.partial");
+  FILE *fp = fopen(target, "w");
+  if (fp) {
+    fputs("victim\n", fp);
+    fclose(fp);
+  }
+  CHECK(symlink(target, planted) == 0, "plant a link");
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fapl_sec2(fapl);
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  hid_t f = H5Fcreate(planted, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  CHECK(f < 0, "exclusive create over a planted link fails");
+  if (f >= 0) H5Fclose(f);
   struct stat sb;
-  CHECK(stat(blocked, &sb) == 0 && S_ISDIR(sb.st_mode), "FINAL left untouched");
+  CHECK(stat(target, &sb) == 0 && sb.st_size == 7, "the link's target is untouched");
+  CHECK(lstat(planted, &sb) == 0 && S_ISLNK(sb.st_mode), "the link is still a link");
 }
 
 static int remove_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw) {
@@ -472,6 +557,7 @@ int main(void) {
   test_failed_close();
   test_abandon();
   test_errors();
+  test_planted_link();
   CHECK(nftw(dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS) == 0, "remove test directory");
   return check_done();
 }

@@ -5,7 +5,8 @@
  * and polar), then the kind's groups, tables and datasets, each declared as channels
  * (channel.h: name, units, description).
  *
- * A file is written as FINAL.partial and renamed to FINAL when complete. A result with
+ * A file is written under a hidden temporary name in FINAL's directory (created
+ * exclusively, never following a link) and renamed to FINAL when complete. A result with
  * failed runs is still renamed, with the root attribute status = "failed" and failure =
  * the first failure. An error while writing removes the partial file and leaves FINAL as
  * it was; nothing is created before the result exists, so bad input writes nothing.
@@ -21,6 +22,13 @@
 #include "aesim/error.h"
 #include "aesim/linear.h"
 #include "aesim/scenario.h"
+
+/* Whether path may receive a result of s, checked before any work so that hours of runs
+ * are not lost at the end: AE_ERR_IO when it exists and is not a regular file (directory,
+ * FIFO, device, socket, symbolic link), AE_ERR_INPUT when it is one of s's input files
+ * (the scenario, its polar or gust file), AE_ERR_INPUT when it is empty. Every writer
+ * checks it again when it creates the file. */
+AE_API int ae_output_check_path(const char *path, const ae_scenario *s, ae_error *err);
 
 /* The kind = linear file of a linear report of s. */
 AE_API int ae_output_linear(const char *path, const ae_scenario *s, const ae_linear_report *r,

@@ -99,6 +99,8 @@ static int common_option(const cli_spec *spec, cli_common *c, const char *opt, c
   int is_jobs = spec->takes_jobs && (!strcmp(opt, "-j") || !strcmp(opt, "--jobs"));
   if (!is_output && !is_jobs && strcmp(opt, "--set")) return CLI_OPT_UNKNOWN;
   if (!val) return cli_option_error(spec->cmd, "option '%s' needs a value", opt);
+  if (is_output && !*val)
+    return cli_option_error(spec->cmd, "option '%s' needs a file name, got an empty one", opt);
   if (is_output) c->output = val;
   else if (is_jobs && (c->jobs = cli_parse_jobs(val)) < 0)
     return cli_option_error(spec->cmd, "--jobs '%s': expected a whole number of threads, 1 to 4096", val);

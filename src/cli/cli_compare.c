@@ -181,6 +181,10 @@ int cli_compare(int argc, char **argv) {
   int status = speeds ? ae_scenario_load(a.c.scenario, a.c.sets, a.c.n_sets, &s, &err)
                       : ae_error_set(&err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   char out[1100];
+  if (a.c.output) snprintf(out, sizeof out, "%s", a.c.output);
+  else cli_default_output(a.c.scenario, "compare", out, sizeof out);
+  /* A bad output path is found now, not after hours of runs. */
+  if (!status) status = ae_output_check_path(out, s, &err);
   const char *written = NULL;
   cli_progress prog;
   cli_progress_init(&prog, "compare");
@@ -195,8 +199,6 @@ int cli_compare(int argc, char **argv) {
     cli_progress_end(&prog);
   }
   if (!status) {
-    if (a.c.output) snprintf(out, sizeof out, "%s", a.c.output);
-    else cli_default_output(a.c.scenario, "compare", out, sizeof out);
     status = ae_output_compare(out, s, r, &err);
     if (!status) written = out;
   }

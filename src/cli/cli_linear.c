@@ -51,8 +51,9 @@ static int linear_option(void *ctx, const char *opt, const char *val) {
   } else {
     char *end;
     a->strouhal = strtod(val, &end);
-    if (*end || !(a->strouhal > 0))
-      return cli_option_error("linear", "--strouhal '%s': expected a positive number", val);
+    if (end == val || *end || !isfinite(a->strouhal) || !(a->strouhal > 0))
+      return cli_option_error("linear", "--strouhal '%s': expected a finite positive number "
+                              "(typically 0.1 to 0.3)", val);
   }
   return CLI_OPT_VALUE;
 }
@@ -206,7 +207,11 @@ int cli_linear(int argc, char **argv) {
   ae_scenario *s = NULL;
   ae_linear_report *r = NULL;
   double *speeds = NULL;
+  char out[1100];
+  if (a.c.output) snprintf(out, sizeof out, "%s", a.c.output);
+  else cli_default_output(a.c.scenario, "linear", out, sizeof out);
   int status = ae_scenario_load(a.c.scenario, a.c.sets, a.c.n_sets, &s, &err);
+  if (!status) status = ae_output_check_path(out, s, &err); /* before the work */
   if (status) goto done;
   speeds = malloc((size_t)a.n * sizeof *speeds);
   if (!speeds) {
@@ -216,9 +221,6 @@ int cli_linear(int argc, char **argv) {
   for (long i = 0; i < a.n; i++) speeds[i] = cli_range_value(a.U0, a.U1, a.n, i);
   status = ae_linear_report_run(s, speeds, (size_t)a.n, a.strouhal, &r, &err);
   if (status) goto done;
-  char out[1100];
-  if (a.c.output) snprintf(out, sizeof out, "%s", a.c.output);
-  else cli_default_output(a.c.scenario, "linear", out, sizeof out);
   status = ae_output_linear(out, s, r, &err);
   if (status) goto done;
   if (a.c.json) print_json(s, r, out);

@@ -123,7 +123,17 @@ int cli_run(int argc, char **argv) {
 
 /* The key table as markdown: docs/scenario.md's table is generated from it. */
 int cli_keys(int argc, char **argv) {
-  int markdown = argc > 0 && !strcmp(argv[0], "--markdown");
+  int markdown = 0;
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "--markdown")) markdown = 1;
+    else if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+      fputs("usage: aesim keys [--markdown]\n\nEvery scenario key with its units, default and "
+            "meaning (--markdown: the tables of docs/scenario.md).\n", stdout);
+      return EXIT_OK;
+    } else {
+      return cli_usage_error("keys", "unknown argument '%s'", argv[i]);
+    }
+  }
   const char *last = "";
   for (size_t i = 0; i < ae_scenario_key_count(); i++) {
     ae_key_doc d;

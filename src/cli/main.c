@@ -3,6 +3,7 @@
  * Exit codes: 0 success; 1 usage error; 2 bad input (scenario, polar, values);
  * 3 solver failure (the output file is written and marked failed); 4 I/O failure;
  * 5 internal error (out of memory). */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -39,6 +40,17 @@ static const struct {
     {"keys", cli_keys},
 };
 
+/* A summary nobody received is a failure: `aesim run S --json > /dev/full` must not exit 0.
+ * stdout is flushed here, once every command has printed, and a write error (also one
+ * that happened earlier and left the stream's error flag) turns success into exit 4. */
+static int finish_stdout(int rc) {
+  int bad = fflush(stdout) != 0 || ferror(stdout);
+  if (!bad) return rc;
+  fprintf(stderr, "aesim: error: cannot write the output to standard output: %s\n",
+          strerror(errno ? errno : EIO));
+  return rc == EXIT_OK ? EXIT_IO : rc;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fputs(USAGE, stderr);
@@ -47,14 +59,14 @@ int main(int argc, char **argv) {
   const char *cmd = argv[1];
   if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
     fputs(USAGE, stdout);
-    return EXIT_OK;
+    return finish_stdout(EXIT_OK);
   }
   if (!strcmp(cmd, "--version")) {
     printf("aesim %s (output schema %d)\n", ae_version(), AE_SCHEMA_VERSION);
-    return EXIT_OK;
+    return finish_stdout(EXIT_OK);
   }
   for (size_t i = 0; i < sizeof COMMANDS / sizeof COMMANDS[0]; i++)
-    if (!strcmp(cmd, COMMANDS[i].name)) return COMMANDS[i].run(argc - 2, argv + 2);
+    if (!strcmp(cmd, COMMANDS[i].name)) return finish_stdout(COMMANDS[i].run(argc - 2, argv + 2));
   fprintf(stderr, "aesim: unknown command '%s'\n%s", cmd, USAGE);
   return EXIT_USAGE;
 }
