@@ -120,6 +120,7 @@ static void run_speed(const compare_ctx *c, double speed, ae_compare_run *r, ae_
   if (!rc) rc = ae_events_config_from_params(c->p, c->polar, AE_STOP_SIGN, &cfg, &err);
   ae_sim_options so;
   ae_sim_options_from_params(c->p, &so);
+  so.cancel = c->o->cancel;
   /* The solver's absolute error must stay far below the perturbation, or it acts as
    * damping: with x = 2.5e-5 m and atol = 1e-10 m each step may lose 4e-6 of the
    * amplitude, which biased σ by −1.2e-4 1/s on the galloping prism. Hence atol <= 1e-7
@@ -223,6 +224,8 @@ static int search_read(void *ctx, double x, ae_reading *rd, ae_error *err) {
   compare_ctx *c = sc->c;
   ae_compare_result *res = sc->res;
   ae_compare_run r;
+  if (c->o->cancel && *c->o->cancel)
+    return ae_error_set(err, AE_ERR_INTERRUPTED, NULL, 0, NULL, "interrupted during the flutter search");
   run_speed(c, x, &r, NULL);
   if (add_search_run(res, &r))
     return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
@@ -336,6 +339,8 @@ int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
     ae_model_free(m);
   }
   if (!rc) rc = ae_parallel_run(o->n_speeds, o->jobs > 0 ? o->jobs : ae_parallel_cpus(), grid_job, grid_done, &c, err);
+  if (!rc && o->cancel && *o->cancel)
+    rc = ae_error_set(err, AE_ERR_INTERRUPTED, NULL, 0, NULL, "interrupted during the grid runs");
   if (!rc) rc = nonlinear_flutter(&c, res, err);
   if (!rc) {
     res->relative_difference =

@@ -804,12 +804,28 @@ static int flush_tables(ae_h5 *h, ae_h5_status status, ae_error *err) {
 }
 
 static int write_final_status(ae_h5 *h, ae_h5_status status, const char *msg, ae_error *err) {
-  const char *s = status == AE_H5_COMPLETE ? "complete" : "failed";
+  const char *s = status == AE_H5_COMPLETE ? "complete"
+                  : status == AE_H5_FAILED ? "failed"
+                                           : "interrupted";
   if (status == AE_H5_FAILED &&
       write_string_attr(h->file, "failure", msg ? msg : "unspecified failure") < 0)
     return io_fail(h, err, "cannot write attribute 'failure' on '/'");
+  if (status == AE_H5_INTERRUPTED &&
+      write_string_attr(h->file, "interruption", msg ? msg : "interrupted") < 0)
+    return io_fail(h, err, "cannot write attribute 'interruption' on '/'");
   if (write_string_attr(h->file, "status", s) < 0)
     return io_fail(h, err, "cannot write attribute 'status' on '/'");
+  return 0;
+}
+
+int ae_h5_flush(ae_h5 *h, ae_error *err) {
+  if (!h) return input_fail(err, "ae_h5_flush: file handle is NULL");
+  for (ae_h5_table *t = h->tables; t; t = t->next) {
+    if (t->broken) continue; /* reported by its append and at close */
+    int rc = table_flush(t, err);
+    if (rc) return rc;
+  }
+  if (H5Fflush(h->file, H5F_SCOPE_GLOBAL) < 0) return io_fail(h, err, "cannot flush file");
   return 0;
 }
 
@@ -838,7 +854,7 @@ static int sync_file(const char *path) {
 
 int ae_h5_close(ae_h5 *h, ae_h5_status status, const char *msg, ae_error *err) {
   if (!h) return input_fail(err, "ae_h5_close: file handle is NULL");
-  if (status != AE_H5_COMPLETE && status != AE_H5_FAILED) {
+  if (status != AE_H5_COMPLETE && status != AE_H5_FAILED && status != AE_H5_INTERRUPTED) {
     ae_h5_abandon(h);
     return input_fail(err, "ae_h5_close: unknown status; file abandoned");
   }
@@ -872,4 +888,102 @@ void ae_h5_abandon(ae_h5 *h) {
   H5Eclear2(H5E_DEFAULT);
   unlink(h->temp_path);
   free_handle(h);
+}
+
+/* ---- reading back ---------------------------------------------------------------------- */
+
+struct ae_h5_in {
+  hid_t file;
+  char *path;
+};
+
+static int read_fail(const ae_h5_in *in, ae_error *err, const char *what, const char *obj) {
+  hdf5_detail d;
+  take_hdf5_detail(&d);
+  return ae_error_set(err, AE_ERR_IO, in->path, 0, NULL, "cannot read %s '%s'%s%s%s", what, obj,
+                      d.text[0] ? " (HDF5: " : "", d.text, d.text[0] ? ")" : "");
+}
+
+int ae_h5_open_read(const char *path, ae_h5_in **out, ae_error *err) {
+  *out = NULL;
+  struct stat st;
+  /* stat before opening: a FIFO would block the open for ever. */
+  if (stat(path, &st) != 0)
+    return ae_error_set(err, AE_ERR_INPUT, path, 0, NULL, "cannot open: %s", strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    return ae_error_set(err, AE_ERR_INPUT, path, 0, NULL, "%s, not an HDF5 file",
+                        file_kind(st.st_mode));
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  ae_h5_in *in = calloc(1, sizeof *in);
+  if (!in || !(in->path = dup_string(path))) {
+    free(in);
+    return nomem(err, "HDF5 reader");
+  }
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (fapl >= 0) H5Pset_fapl_sec2(fapl);
+  in->file = H5Fopen(path, H5F_ACC_RDONLY, fapl);
+  if (fapl >= 0) H5Pclose(fapl);
+  if (in->file < 0) {
+    int rc = read_fail(in, err, "HDF5 file", path);
+    free(in->path);
+    free(in);
+    return rc;
+  }
+  *out = in;
+  return 0;
+}
+
+int ae_h5_read_attr_string(ae_h5_in *in, const char *obj, const char *name, char *buf,
+                           size_t size, ae_error *err) {
+  buf[0] = '\0';
+  hid_t a = H5Aopen_by_name(in->file, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) return read_fail(in, err, "attribute", name);
+  hid_t t = utf8_type();
+  char *v = NULL;
+  int ok = t >= 0 && H5Aread(a, t, &v) >= 0;
+  if (ok && v) snprintf(buf, size, "%s", v);
+  if (v) H5free_memory(v);
+  if (t >= 0) H5Tclose(t);
+  H5Aclose(a);
+  return ok ? 0 : read_fail(in, err, "string attribute", name);
+}
+
+int ae_h5_read_attr_double(ae_h5_in *in, const char *obj, const char *name, double *v,
+                           ae_error *err) {
+  hid_t a = H5Aopen_by_name(in->file, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) return read_fail(in, err, "attribute", name);
+  int ok = H5Aread(a, H5T_NATIVE_DOUBLE, v) >= 0; /* int64 attributes convert exactly */
+  H5Aclose(a);
+  return ok ? 0 : read_fail(in, err, "attribute", name);
+}
+
+int ae_h5_read_column(ae_h5_in *in, const char *path, double **data, size_t *n, ae_error *err) {
+  *data = NULL;
+  *n = 0;
+  hid_t d = H5Dopen2(in->file, path, H5P_DEFAULT);
+  if (d < 0) return read_fail(in, err, "dataset", path);
+  hid_t sp = H5Dget_space(d);
+  hsize_t dim = 0;
+  int ok = sp >= 0 && H5Sget_simple_extent_ndims(sp) == 1 &&
+           H5Sget_simple_extent_dims(sp, &dim, NULL) == 1;
+  double *v = ok ? malloc(((size_t)dim + 1) * sizeof *v) : NULL;
+  if (ok && !v) ok = 0;
+  if (ok && dim > 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) ok = 0;
+  if (sp >= 0) H5Sclose(sp);
+  H5Dclose(d);
+  if (!ok) {
+    free(v);
+    return read_fail(in, err, "dataset", path);
+  }
+  *data = v;
+  *n = (size_t)dim;
+  return 0;
+}
+
+void ae_h5_close_read(ae_h5_in *in) {
+  if (!in) return;
+  if (in->file >= 0) H5Fclose(in->file);
+  H5Eclear2(H5E_DEFAULT);
+  free(in->path);
+  free(in);
 }

@@ -23,7 +23,14 @@
 #include "aesim/channel.h"
 #include "aesim/error.h"
 
-typedef enum ae_h5_status { AE_H5_COMPLETE = 0, AE_H5_FAILED = 1 } ae_h5_status;
+/* The root attribute status a closed file carries: complete; failed (attribute failure =
+ * the reason); interrupted (a signal stopped the work: attribute interruption = what was
+ * reached; the data up to there are complete and readable). */
+typedef enum ae_h5_status {
+  AE_H5_COMPLETE = 0,
+  AE_H5_FAILED = 1,
+  AE_H5_INTERRUPTED = 2
+} ae_h5_status;
 
 typedef struct ae_h5 ae_h5;
 typedef struct ae_h5_table ae_h5_table;
@@ -71,7 +78,12 @@ int ae_h5_table_append(ae_h5_table *t, const double *row, ae_error *err);
 size_t ae_h5_table_rows(const ae_h5_table *t);
 /* Tables are flushed and closed by ae_h5_close. */
 
-/* Flush and close everything; set status; rename to the final path. msg may be NULL.
+/* Write every buffered table row and flush the file to disk (H5Fflush), so that what has
+ * been appended survives a later crash of the process as far as HDF5 allows. */
+int ae_h5_flush(ae_h5 *h, ae_error *err);
+
+/* Flush and close everything; set status (msg: the failure or interruption, may be NULL);
+ * rename to the final path.
  * Returns the first error met. h is freed in all cases. */
 int ae_h5_close(ae_h5 *h, ae_h5_status status, const char *msg, ae_error *err);
 
@@ -80,5 +92,17 @@ void ae_h5_abandon(ae_h5 *h);
 
 /* The temporary path in use (DIR/.aesim-XXXXXXXXXX.partial). */
 const char *ae_h5_temp_path(const ae_h5 *h);
+
+/* Reading a file back (sweep --resume): open read-only (a regular file only), scalar
+ * attributes, and a 1-D float64 dataset (malloc'ed, free() it). Errors are AE_ERR_IO
+ * naming the file and object; AE_ERR_INPUT when path is not a regular file. */
+typedef struct ae_h5_in ae_h5_in;
+int ae_h5_open_read(const char *path, ae_h5_in **out, ae_error *err);
+int ae_h5_read_attr_string(ae_h5_in *in, const char *obj, const char *name, char *buf,
+                           size_t size, ae_error *err);
+int ae_h5_read_attr_double(ae_h5_in *in, const char *obj, const char *name, double *v,
+                           ae_error *err);
+int ae_h5_read_column(ae_h5_in *in, const char *path, double **data, size_t *n, ae_error *err);
+void ae_h5_close_read(ae_h5_in *in);
 
 #endif

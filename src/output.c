@@ -28,6 +28,7 @@
 struct ae_output {
   ae_h5 *h;
   ae_h5_table *trajectory; /* kind = run: the table rows are appended to */
+  ae_h5_table *completed;  /* kind = sweep: finished rows, as they finish */
 };
 
 static int nomem(ae_error *err, const char *what) {
@@ -369,6 +370,12 @@ int ae_output_close(ae_output *o, const char *failure, ae_error *err) {
   return rc;
 }
 
+int ae_output_close_interrupted(ae_output *o, const char *what, ae_error *err) {
+  int rc = ae_h5_close(o->h, AE_H5_INTERRUPTED, what, err);
+  free(o);
+  return rc;
+}
+
 void ae_output_abandon(ae_output *o) {
   if (!o) return;
   if (o->h) ae_h5_abandon(o->h);
@@ -706,12 +713,162 @@ static const ae_channel SWEEP_ROW_CHANNELS[] = {
     {"status", "-", "0, or the run's failure code (ae_status)"},
 };
 
-static void sweep_row(const void *src, size_t i, double *row) {
-  const ae_sweep_row *w = (const ae_sweep_row *)src + i;
+static void sweep_row_values(const ae_sweep_row *w, size_t i, double *row) {
   PUT_ROW(row, COUNT(SWEEP_ROW_CHANNELS), (double)i, w->value, w->direction, w->verdict, w->settled,
                w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta, w->amplitude_y,
                w->mean_y, w->frequency_hz,
                w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status);
+}
+
+static void sweep_row(const void *src, size_t i, double *row) {
+  sweep_row_values((const ae_sweep_row *)src + i, i, row);
+}
+
+/* /sweep/completed: the rows channels, then final_<state> for each state of the model. */
+static ae_channel *completed_channels(const ae_model *m, size_t *nch, char (**names)[48]) {
+  size_t n = ae_model_nstates(m), k = COUNT(SWEEP_ROW_CHANNELS);
+  ae_channel *ch = calloc(k + n, sizeof *ch);
+  char (*nm)[48] = calloc(n + 1, sizeof *nm);
+  if (!ch || !nm) {
+    free(ch);
+    free(nm);
+    return NULL;
+  }
+  memcpy(ch, SWEEP_ROW_CHANNELS, sizeof SWEEP_ROW_CHANNELS);
+  for (size_t i = 0; i < n; i++) {
+    snprintf(nm[i], sizeof nm[i], "final_%s", ae_model_state_name(m, i));
+    ch[k + i] = (ae_channel){nm[i], ae_model_state_units(m, i),
+                             "the run's final state (where a continuation starts from)"};
+  }
+  *nch = k + n;
+  *names = nm;
+  return ch;
+}
+
+int ae_output_sweep_row(ae_output *o, size_t i, const ae_sweep_row *w, const ae_model *m,
+                        const double *y_final, ae_error *err) {
+  size_t nch = 0, k = COUNT(SWEEP_ROW_CHANNELS), n = ae_model_nstates(m);
+  int rc = AE_OK;
+  if (!o->completed) {
+    char (*names)[48] = NULL;
+    ae_channel *ch = completed_channels(m, &nch, &names);
+    if (!ch) return nomem(err, "/sweep/completed");
+    rc = ae_h5_table_create(o->h, "/sweep/completed", ch, nch, &o->completed, err);
+    free(ch);
+    free(names);
+    if (rc) return rc;
+  }
+  double row[COUNT(SWEEP_ROW_CHANNELS) + AE_MAX_STATES];
+  sweep_row_values(w, i, row);
+  for (size_t j = 0; j < n && j < AE_MAX_STATES; j++) row[k + j] = y_final[j];
+  rc = ae_h5_table_append(o->completed, row, err);
+  /* On disk now: a sweep killed later keeps this row (docs/output.md). */
+  if (!rc) rc = ae_h5_flush(o->h, err);
+  return rc;
+}
+
+/* A root attribute of the earlier file must equal this sweep's: else resuming would mix
+ * two different sweeps. */
+static int same_attr_double(ae_h5_in *in, const char *path, const char *name, double want,
+                            ae_error *err) {
+  double v = NAN;
+  int rc = ae_h5_read_attr_double(in, "/", name, &v, err);
+  if (rc) return rc;
+  if (v != want)
+    return ae_error_set(err, AE_ERR_INPUT, path, 0, "--resume",
+                        "the file is of another sweep: its %s is %.17g, this sweep's %.17g",
+                        name, v, want);
+  return AE_OK;
+}
+
+int ae_output_sweep_resume(const char *path, const ae_scenario *s, const ae_sweep_result *r,
+                           const ae_model *m, ae_sweep_row *rows, double *y_final, size_t stride,
+                           unsigned char *done, size_t *n_done, ae_error *err) {
+  *n_done = 0;
+  ae_h5_in *in = NULL;
+  int rc = ae_h5_open_read(path, &in, err);
+  if (rc) return rc;
+  char buf[64];
+  char *text = malloc(strlen(ae_scenario_text(s)) + 2);
+  size_t size = strlen(ae_scenario_text(s)) + 2;
+  if (!text) rc = nomem(err, "--resume");
+  if (!rc) rc = ae_h5_read_attr_string(in, "/", "kind", buf, sizeof buf, err);
+  if (!rc && strcmp(buf, "sweep"))
+    rc = ae_error_set(err, AE_ERR_INPUT, path, 0, "--resume", "a kind = %s file, not a sweep", buf);
+  if (!rc) rc = ae_h5_read_attr_string(in, "/", "param", buf, sizeof buf, err);
+  if (!rc && strcmp(buf, r->param))
+    rc = ae_error_set(err, AE_ERR_INPUT, path, 0, "--resume",
+                      "the file is a sweep of %s, not of %s", buf, r->param);
+  if (!rc) rc = same_attr_double(in, path, "values_from", r->from, err);
+  if (!rc) rc = same_attr_double(in, path, "values_to", r->to, err);
+  if (!rc) rc = same_attr_double(in, path, "values_count", (double)r->n, err);
+  if (!rc) rc = same_attr_double(in, path, "continuation", r->continuation, err);
+  if (!rc) rc = same_attr_double(in, path, "both_directions", r->both_directions, err);
+  /* The scenario text with its --set lines: the same inputs give the same rows. */
+  if (!rc) rc = ae_h5_read_attr_string(in, "/", "scenario", text, size, err);
+  if (!rc && strcmp(text, ae_scenario_text(s)))
+    rc = ae_error_set(err, AE_ERR_INPUT, path, 0, "--resume",
+                      "the file was made from another scenario text or other --set values; "
+                      "resume with the same scenario and options");
+  size_t k = COUNT(SWEEP_ROW_CHANNELS), n = ae_model_nstates(m), nch = 0, len = 0;
+  char (*names)[48] = NULL;
+  ae_channel *ch = rc ? NULL : completed_channels(m, &nch, &names);
+  if (!rc && !ch) rc = nomem(err, "--resume");
+  double **col = rc ? NULL : calloc(nch, sizeof *col);
+  if (!rc && !col) rc = nomem(err, "--resume");
+  int have = 1;
+  for (size_t c = 0; !rc && c < nch; c++) {
+    char p[128];
+    snprintf(p, sizeof p, "/sweep/completed/%s", ch[c].name);
+    size_t nc = 0;
+    /* A file interrupted before its first row finished has no table: nothing to skip. */
+    if (c == 0) {
+      ae_error tmp;
+      if (ae_h5_read_column(in, p, &col[c], &nc, &tmp)) {
+        have = 0;
+        break;
+      }
+    } else {
+      rc = ae_h5_read_column(in, p, &col[c], &nc, err);
+    }
+    if (!rc && c > 0 && nc != len)
+      rc = ae_error_set(err, AE_ERR_IO, path, 0, p, "column lengths differ");
+    len = nc;
+  }
+  for (size_t j = 0; !rc && have && j < len; j++) {
+    double idx = col[0][j];
+    if (!(idx >= 0 && idx < (double)r->n_rows) || idx != floor(idx)) continue;
+    size_t i = (size_t)idx;
+    ae_sweep_row *w = &rows[i];
+    /* Only finished, successful rows are kept; a failed one is run again (and fails the
+     * same way), so that its message is in the new file too. */
+    if (col[16][j] != 0 || col[1][j] != w->value || col[2][j] != w->direction) continue;
+    w->verdict = (ae_verdict)col[3][j];
+    w->settled = (int)col[4][j];
+    w->amplitude_x = col[5][j];
+    w->amplitude_theta = col[6][j];
+    w->mean_x = col[7][j];
+    w->mean_theta = col[8][j];
+    w->amplitude_y = col[9][j];
+    w->mean_y = col[10][j];
+    w->frequency_hz = col[11][j];
+    w->growth_rate = col[12][j];
+    w->growth_rate_se = col[13][j];
+    w->t_reached = col[14][j];
+    w->steps = (long)col[15][j];
+    w->status = 0;
+    for (size_t q = 0; q < n; q++) y_final[i * stride + q] = col[k + q][j];
+    if (!done[i]) (*n_done)++;
+    done[i] = 1;
+  }
+  _Static_assert(COUNT(SWEEP_ROW_CHANNELS) == 17, "the resume reader's column numbers");
+  for (size_t c = 0; col && c < nch; c++) free(col[c]);
+  free(col);
+  free(ch);
+  free(names);
+  free(text);
+  ae_h5_close_read(in);
+  return rc;
 }
 
 static const char *sweep_verdict(const void *src, size_t i) {
@@ -738,6 +895,13 @@ int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err)
   if (rc) {
     ae_output_abandon(o);
     return rc;
+  }
+  if (r->interrupted) {
+    char what[256];
+    snprintf(what, sizeof what, "interrupted with %zu of %zu rows finished (the rest have "
+             "status %d); continue with aesim sweep ... --resume THIS_FILE", r->n_finished,
+             r->n_rows, AE_ERR_INTERRUPTED);
+    return ae_output_close_interrupted(o, what, err);
   }
   /* Failed runs mark the file failed, with the first one as the reason. */
   size_t first = 0, k = failed_runs(r->n_rows, sweep_status, r->rows, &first);

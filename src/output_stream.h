@@ -33,6 +33,9 @@ int ae_output_run_finish(ae_output *o, const ae_run_result *res, const ae_events
 /* Close: complete, or (failure not NULL) status = "failed" with failure as the reason.
  * o is freed in all cases. */
 int ae_output_close(ae_output *o, const char *failure, ae_error *err);
+/* Close as status = "interrupted" with what as the attribute interruption (the time
+ * reached): the data written so far are complete and readable. o is freed. */
+int ae_output_close_interrupted(ae_output *o, const char *what, ae_error *err);
 /* Delete the partial file; FINAL is untouched. o (may be NULL) is freed. */
 void ae_output_abandon(ae_output *o);
 
@@ -44,7 +47,19 @@ int ae_output_sweep_open(const char *path, const ae_scenario *s, const ae_sweep_
  * if ev, its turning points. */
 int ae_output_sweep_run(ae_output *o, size_t i, const ae_sweep_row *row, const ae_model *m,
                         const double *traj, size_t n_traj, const ae_events *ev, ae_error *err);
-/* The rows table, verdicts and /sweep attributes; then close (failed if a run failed).
+/* Finished row i (status != AE_ERR_INTERRUPTED), as soon as it finishes: appended to
+ * /sweep/completed with the final state of m's states, and the file flushed to disk, so a
+ * sweep interrupted or killed later keeps it. */
+int ae_output_sweep_row(ae_output *o, size_t i, const ae_sweep_row *row, const ae_model *m,
+                        const double *y_final, ae_error *err);
+/* --resume: the finished, successful rows of the earlier file at path (same kind, param,
+ * values, flags and scenario text as r and s, else AE_ERR_INPUT) into rows[i], their final
+ * states into y_final[i * stride ...], done[i] = 1; *n_done of them. */
+int ae_output_sweep_resume(const char *path, const ae_scenario *s, const ae_sweep_result *r,
+                           const ae_model *m, ae_sweep_row *rows, double *y_final, size_t stride,
+                           unsigned char *done, size_t *n_done, ae_error *err);
+/* The rows table, verdicts and /sweep attributes; then close (interrupted if
+ * r->interrupted, failed if a run failed).
  * On a write error the partial file is removed. o is freed in all cases. */
 int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err);
 

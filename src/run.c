@@ -48,6 +48,11 @@ static void copy_events(ae_run_result *res, const ae_events *ev) {
 }
 
 int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae_error *err) {
+  return ae_run_cancellable(s, output_path, NULL, res, err);
+}
+
+int ae_run_cancellable(const ae_scenario *s, const char *output_path,
+                       const volatile sig_atomic_t *cancel, ae_run_result *res, ae_error *err) {
   memset(res, 0, sizeof *res);
   double t0 = ae_clock_seconds();
   const ae_params *p = ae_scenario_params(s);
@@ -89,14 +94,19 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   ae_events_observer(ev, &inner, &obs);
   ae_sim_options o;
   ae_sim_options_from_params(p, &o);
+  o.cancel = cancel;
   ae_error run_err;
   ae_error_clear(&run_err);
   memcpy(res->y_final, y0, n * sizeof *y0);
   int run_rc = ae_simulate(m, y0, &o, &obs, res->y_final, &res->stats, &run_err);
-  /* A run ended by the event layer at a root (a limit, a settled verdict) stops between
-   * samples: its final state becomes the last trajectory row, as at t_end. */
-  if (run_rc == AE_OK && res->stats.t_reached > res->t_reached)
-    run_rc = sample(&smp, res->stats.t_reached, res->y_final, &run_err);
+  /* A run ended by the event layer at a root (a limit, a settled verdict) or by an
+   * interruption stops between samples: its final state (the last completed step) becomes
+   * the last trajectory row, as at t_end. */
+  int interrupted = run_rc == AE_ERR_INTERRUPTED;
+  if ((run_rc == AE_OK || interrupted) && res->stats.t_reached > res->t_reached) {
+    int r = sample(&smp, res->stats.t_reached, res->y_final, &run_err);
+    if (r) run_rc = r, interrupted = 0;
+  }
   res->wall_seconds = ae_clock_seconds() - t0;
   if (res->stats.t_reached > res->t_reached) res->t_reached = res->stats.t_reached;
   ae_events_finish(ev, res->t_reached, res->y_final, p->t_end);
@@ -107,6 +117,13 @@ int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res, ae
   if (run_rc == AE_OK && foot_rc == AE_OK) {
     rc = ae_output_close(out, NULL, err);
     written = rc == AE_OK;
+  } else if (interrupted && foot_rc == AE_OK) {
+    char what[200];
+    snprintf(what, sizeof what, "interrupted at t = %.9g s of t_end = %g s", res->t_reached,
+             p->t_end);
+    rc = ae_output_close_interrupted(out, what, err);
+    written = rc == AE_OK;
+    if (!rc) rc = ae_error_set(err, AE_ERR_INTERRUPTED, NULL, 0, NULL, "%s", what);
   } else {
     char msg[1200];
     ae_error_format(run_rc ? &run_err : &foot_err, msg, sizeof msg);

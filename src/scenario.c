@@ -213,6 +213,9 @@ static const key_def KEYS[] = {
     {"solver", "max_steps", KK_INT, P(max_steps), "1000000", "-",
      "largest total number of internal steps before the run is stopped as failed", KF_POS, NULL,
      0},
+    NUM("solver", "max_wall_seconds", max_wall_seconds, "0", "s", KF_NONNEG,
+        "wall-clock guard: a run still going after this long is stopped as failed, with "
+        "the time reached (checked at every step; 0 = no limit)"),
     /* [run] */
     NUM("run", "t_end", t_end, NULL, "s", KF_POS, "simulated time (required)"),
     NUM("run", "output_interval", output_interval, NULL, "s", KF_POS,

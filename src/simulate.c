@@ -1,6 +1,8 @@
 /* aesim — CVODE driver. */
 #include "aesim/simulate.h"
 
+#include "clock.h"
+
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -19,6 +21,8 @@ void ae_sim_options_from_params(const ae_params *p, ae_sim_options *o) {
   o->max_steps = p->max_steps;
   o->t_end = p->t_end;
   o->output_interval = p->output_interval;
+  o->max_wall_seconds = p->max_wall_seconds;
+  o->cancel = NULL;
 }
 
 /* What CVODE's callbacks need; the model error of the last failing RHS call is kept so a
@@ -30,6 +34,14 @@ typedef struct cv_user {
   int rhs_failed;
   char cvode_msg[512]; /* CVODE's own text of its last error (not printed by SUNDIALS) */
   long cvode_warnings;  /* warnings CVODE issued (e.g. t + h = t), counted, not printed */
+  /* Guards checked in the RHS, which CVODE calls at least once per step (there is no
+   * per-step hook in CV_NORMAL mode, and CV_ONE_STEP would change the sampling code):
+   * a guard that fires makes the RHS fail unrecoverably, CVODE returns at once with the
+   * last completed step, and the flags below say why. */
+  const volatile sig_atomic_t *cancel;
+  double wall_deadline; /* ae_clock_seconds() value; 0: none */
+  unsigned long rhs_calls;
+  int cancelled, out_of_time;
 } cv_user;
 
 /* SUNDIALS prints its errors and warnings on stderr by default; aesim reports a failure
@@ -48,6 +60,16 @@ static void cv_error_handler(int code, const char *module, const char *function,
 
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
   cv_user *u = data;
+  if (u->cancel && *u->cancel) {
+    u->cancelled = 1;
+    return -1;
+  }
+  /* The clock every 64 calls: a few ns against a RHS of ~1 us, and still many times per
+   * second whatever the problem. */
+  if (u->wall_deadline > 0 && (++u->rhs_calls & 63u) == 0 && ae_clock_seconds() > u->wall_deadline) {
+    u->out_of_time = 1;
+    return -1;
+  }
   ae_error e;
   int rc = ae_model_rhs(u->model, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), &e);
   if (!rc) return 0;
@@ -122,7 +144,9 @@ static int cv_setup(cv_handles *h, cv_user *u, const double *y0, const ae_sim_op
   if (flag == CV_SUCCESS) flag = CVodeSetErrHandlerFn(h->mem, cv_error_handler, u);
   if (flag == CV_SUCCESS) flag = CVodeSStolerances(h->mem, o->rtol, o->atol);
   if (flag == CV_SUCCESS && o->max_step > 0) flag = CVodeSetMaxStep(h->mem, o->max_step);
-  if (flag == CV_SUCCESS) flag = CVodeSetMaxNumSteps(h->mem, o->max_steps);
+  /* The budget is for the whole run; ae_simulate gives each CVode call what is left of it,
+   * so that it is enforced at every step and not only at output samples. */
+  if (flag == CV_SUCCESS) flag = CVodeSetMaxNumSteps(h->mem, o->max_steps > 0 ? o->max_steps : 500);
   if (flag == CV_SUCCESS) flag = CVodeSetStopTime(h->mem, o->t_end);
   /* The RHS of a polar table is only C¹: allow more error-test failures before giving up. */
   if (flag == CV_SUCCESS) flag = CVodeSetMaxErrTestFails(h->mem, 20);
@@ -157,11 +181,19 @@ static int solver_failure(cv_user *u, int flag, double t, ae_error *err) {
                       flag_name(flag, (char[64]){0}, 64), t, why);
 }
 
+static int budget_failure(const ae_sim_options *o, double t, ae_error *err) {
+  return ae_error_set(err, AE_ERR_SOLVER, NULL, 0, "solver.max_steps",
+                      "step budget of %ld steps used up at t = %.9g s of t_end = %g s (the "
+                      "solution needs ever smaller steps: check the scenario's values, or "
+                      "raise solver.max_steps)", o->max_steps, t, o->t_end);
+}
+
 int ae_simulate(const ae_model *m, const double *y0, const ae_sim_options *o,
                 const ae_sim_observer *obs, double *y_final, ae_sim_stats *st, ae_error *err) {
   if (!(o->t_end > 0) || !(o->output_interval > 0))
     return ae_error_set(err, AE_ERR_INPUT, NULL, 0, NULL, "t_end and output_interval must be > 0");
-  cv_user u = {.model = m, .obs = obs};
+  cv_user u = {.model = m, .obs = obs, .cancel = o->cancel};
+  if (o->max_wall_seconds > 0) u.wall_deadline = ae_clock_seconds() + o->max_wall_seconds;
   cv_handles h = {0};
   int rc = cv_setup(&h, &u, y0, o, err);
   double t = 0.0;
@@ -175,6 +207,17 @@ int ae_simulate(const ae_model *m, const double *y0, const ae_sim_options *o,
     if (!which) rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
   }
   while (rc == 0 && t < o->t_end) {
+    if (o->cancel && *o->cancel) {
+      rc = ae_error_set(err, AE_ERR_INTERRUPTED, NULL, 0, NULL, "interrupted at t = %.9g s", t);
+      break;
+    }
+    if (o->max_steps > 0) {
+      long left = o->max_steps - total_steps;
+      if (left <= 0 || CVodeSetMaxNumSteps(h.mem, left) != CV_SUCCESS) {
+        rc = budget_failure(o, t, err);
+        break;
+      }
+    }
     /* Sample at k·dt exactly (no accumulated rounding); the last sample is t_end. */
     double tout = fmin((double)k * o->output_interval, o->t_end);
     if (o->t_end - tout < 1e-12 * o->t_end) tout = o->t_end;
@@ -183,7 +226,17 @@ int ae_simulate(const ae_model *m, const double *y0, const ae_sim_options *o,
     CVodeGetNumSteps(h.mem, &nst);
     total_steps = nst;
     if (flag < 0) {
-      rc = solver_failure(&u, flag, t, err);
+      if (u.cancelled)
+        rc = ae_error_set(err, AE_ERR_INTERRUPTED, NULL, 0, NULL, "interrupted at t = %.9g s", t);
+      else if (u.out_of_time)
+        rc = ae_error_set(err, AE_ERR_SOLVER, NULL, 0, "solver.max_wall_seconds",
+                          "wall-clock guard of %g s used up at t = %.9g s of t_end = %g s (%ld "
+                          "steps); raise solver.max_wall_seconds or check the scenario",
+                          o->max_wall_seconds, t, o->t_end, total_steps);
+      else if (flag == CV_TOO_MUCH_WORK && o->max_steps > 0 && total_steps >= o->max_steps)
+        rc = budget_failure(o, t, err);
+      else
+        rc = solver_failure(&u, flag, t, err);
       break;
     }
     if (flag == CV_ROOT_RETURN) {
@@ -193,10 +246,6 @@ int ae_simulate(const ae_model *m, const double *y0, const ae_sim_options *o,
     }
     if (obs && obs->sample) rc = obs->sample(obs->user, t, y, err);
     k++;
-    if (rc == 0 && total_steps >= o->max_steps && t < o->t_end) {
-      rc = ae_error_set(err, AE_ERR_SOLVER, NULL, 0, NULL,
-                        "step budget solver.max_steps = %ld used up at t = %.9g s", o->max_steps, t);
-    }
   }
   if (rc == 1) rc = AE_OK; /* stopped by an observer: a normal end */
   if (h.mem) collect_stats(h.mem, st, t);

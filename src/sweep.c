@@ -35,6 +35,7 @@ typedef struct sweep_job {
   size_t n_states;
   traj tr;
   ae_events *ev;       /* kept for the peaks table when trajectories are written */
+  int resumed;         /* taken from the --resume file: not run again */
 } sweep_job;
 
 typedef struct sweep_ctx {
@@ -83,8 +84,18 @@ static void fill_row(ae_sweep_row *r, const ae_events *ev, const ae_sim_stats *s
 }
 
 /* Model, start state, event layer, integration: all local to this call. */
+static int cancelled(const sweep_ctx *c) { return c->o->cancel && *c->o->cancel; }
+
 static void run_job(const sweep_ctx *c, sweep_job *j) {
   ae_sweep_row *r = j->row;
+  if (j->resumed) return;
+  if (cancelled(c)) { /* interrupted before it started */
+    r->status = AE_ERR_INTERRUPTED;
+    snprintf(r->error, sizeof r->error, "not run: the sweep was interrupted");
+    r->amplitude_x = r->amplitude_theta = r->amplitude_y = r->mean_x = r->mean_theta =
+        r->mean_y = r->frequency_hz = r->growth_rate = r->growth_rate_se = NAN;
+    return;
+  }
   r->amplitude_x = r->amplitude_theta = r->amplitude_y = r->mean_x = r->mean_theta =
       r->mean_y = r->frequency_hz =
       r->growth_rate = r->growth_rate_se = NAN;
@@ -106,6 +117,7 @@ static void run_job(const sweep_ctx *c, sweep_job *j) {
   if (!rc) rc = ae_events_config_from_params(&j->v->p, j->v->polar, AE_STOP_STEADY, &cfg, &err);
   ae_sim_options so;
   ae_sim_options_from_params(&j->v->p, &so);
+  so.cancel = c->o->cancel;
   ae_sim_stats st = {0};
   j->tr.width = 1 + j->n_states;
   ae_sim_observer inner = {.user = &j->tr, .sample = traj_sample};
@@ -136,8 +148,13 @@ static void sweep_job_fn(void *ctx, size_t i) {
 static void sweep_done(void *ctx, size_t i, size_t n_done) {
   sweep_ctx *c = ctx;
   sweep_job *j = &c->jobs[i];
-  if (c->out && c->o->trajectories && !c->io_failed &&
+  if (c->out && c->o->trajectories && !c->io_failed && j->row->status != AE_ERR_INTERRUPTED &&
       ae_output_sweep_run(c->out, i, j->row, c->names, j->tr.data, j->tr.n, j->ev, &c->io_err))
+    c->io_failed = 1;
+  /* Each finished row reaches the disk now, not at the end (a sweep left overnight and
+   * interrupted or killed keeps its rows; --resume continues from them). */
+  if (c->out && !c->io_failed && j->row->status != AE_ERR_INTERRUPTED &&
+      ae_output_sweep_row(c->out, i, j->row, c->names, j->y_final, &c->io_err))
     c->io_failed = 1;
   free(j->tr.data);
   j->tr = (traj){0};
@@ -230,7 +247,9 @@ static void run_chain(sweep_ctx *c) {
   for (size_t i = 0; i < c->n_jobs; i++) {
     sweep_job *j = &c->jobs[i];
     /* Start where the previous run ended; after a failure, from the scenario's state. */
-    if (i > 0 && c->jobs[i - 1].row->status == AE_OK) {
+    if (j->resumed) {
+      /* its row and final state come from the --resume file */
+    } else if (i > 0 && c->jobs[i - 1].row->status == AE_OK) {
       const sweep_job *prev = &c->jobs[i - 1];
       memcpy(j->y0, prev->y_final, j->n_states * sizeof *j->y0);
       for (size_t k = 0; k < j->n_states; k++) /* the work integrals restart */
@@ -241,6 +260,20 @@ static void run_chain(sweep_ctx *c) {
     run_job(c, j);
     sweep_done(c, i, i + 1);
   }
+}
+
+/* --resume: the earlier file's finished rows fill their slots and are not run again. */
+static int resume_rows(sweep_ctx *c, ae_sweep_result *r, const ae_scenario *base, double *buf,
+                       size_t n_states, ae_error *err) {
+  unsigned char *done = calloc(r->n_rows + 1, 1);
+  if (!done) return ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
+  size_t n_done = 0;
+  int rc = ae_output_sweep_resume(c->o->resume, base, r, c->names, r->rows, buf, 2 * n_states,
+                                  done, &n_done, err);
+  for (size_t i = 0; !rc && i < c->n_jobs; i++) c->jobs[i].resumed = done[i];
+  r->n_resumed = rc ? 0 : n_done;
+  free(done);
+  return rc;
 }
 
 static int setup_jobs(sweep_ctx *c, ae_sweep_result *r, sweep_value *v, size_t n_states,
@@ -301,6 +334,11 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
   }
   if (!rc) rc = setup_jobs(&c, r, v, N, buf, err);
   c.names = names;
+  if (!rc && o->resume && o->trajectories)
+    rc = ae_error_set(err, AE_ERR_INPUT, "--resume", 0, NULL,
+                      "--resume cannot add trajectories to the rows it takes from the earlier "
+                      "file: run without --trajectories");
+  if (!rc && o->resume) rc = resume_rows(&c, r, base, buf, N, err);
   if (!rc && output_path) rc = ae_output_sweep_open(output_path, base, r, &c.out, err);
   if (!rc) {
     if (r->continuation) run_chain(&c);
@@ -311,6 +349,10 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
     if (err) *err = c.io_err;
   }
   if (!rc) {
+    for (size_t i = 0; i < r->n_rows; i++) {
+      if (r->rows[i].status == AE_ERR_INTERRUPTED) r->interrupted = 1;
+      else r->n_finished++;
+    }
     find_hysteresis(r, v);
     r->wall_seconds = ae_clock_seconds() - t0;
   }
@@ -318,6 +360,7 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
     if (!rc) rc = ae_output_sweep_close(c.out, r, err);
     else ae_output_abandon(c.out);
   }
+  int interrupted = !rc && r->interrupted;
   for (size_t i = 0; c.jobs && i < c.n_jobs; i++) {
     free(c.jobs[i].tr.data);
     ae_events_free(c.jobs[i].ev);
@@ -334,6 +377,9 @@ int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output
     return rc;
   }
   *out = r;
+  if (interrupted)
+    return ae_error_set(err, AE_ERR_INTERRUPTED, NULL, 0, NULL,
+                        "interrupted with %zu of %zu rows finished", r->n_finished, r->n_rows);
   return AE_OK;
 }
 

@@ -34,6 +34,8 @@ test('cli', bash, args : [files('test_cli.sh'), aesim_exe, meson.project_source_
   env : test_env, timeout : 120)
 test('output_faults', bash, args : [files('test_output_faults.sh'), aesim_exe,
   meson.project_source_root()], env : test_env, timeout : 120)
+test('interrupt', bash, args : [files('test_interrupt.sh'), aesim_exe,
+  meson.project_source_root()], env : test_env, timeout : 120)
 test('cli_events', bash, args : [files('test_cli_events.sh'), aesim_exe,
   meson.project_source_root()], env : test_env, timeout : 120)
 

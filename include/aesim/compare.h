@@ -18,6 +18,7 @@
 #ifndef AESIM_COMPARE_H
 #define AESIM_COMPARE_H
 
+#include <signal.h>
 #include <stddef.h>
 #include "aesim/api.h"
 #include "aesim/error.h"
@@ -45,6 +46,9 @@ typedef struct ae_compare_options {
   /* Progress (may be NULL): called on the calling thread. */
   void (*progress)(void *user, size_t done, size_t total);
   void *progress_user;
+  /* Cancellation (may be NULL): once *cancel is non-zero the runs stop at their next step
+   * and ae_compare_run_all returns AE_ERR_INTERRUPTED (no result). */
+  const volatile sig_atomic_t *cancel;
 } ae_compare_options;
 
 typedef struct ae_compare_run {

@@ -19,7 +19,8 @@
   X(AE_ERR_RANGE, -5, "value outside the valid range")                 \
   X(AE_ERR_NUMERIC, -6, "numerical failure")                           \
   X(AE_ERR_NOT_FOUND, -7, "no solution found")                         \
-  X(AE_ERR_RESOURCE, -8, "system resource unavailable")
+  X(AE_ERR_RESOURCE, -8, "system resource unavailable")                \
+  X(AE_ERR_INTERRUPTED, -9, "interrupted")
 
 typedef enum ae_status {
 #define AE_X_ENUM(name, value, text) name = value,

@@ -3,7 +3,8 @@
  * Everything that can be checked before the run is checked before the output file is
  * created (scenario, polar, model, the RHS at the initial state), so bad input writes
  * nothing. The file is written under a temporary name and renamed when complete; a solver
- * failure leaves the file at its final path with status = "failed" and the reason.
+ * failure leaves the file at its final path with status = "failed" and the reason, an
+ * interruption (ae_run_cancellable) with status = "interrupted" and the time reached.
  *
  * The event layer (events.h) watches every run: turning points, envelope, verdict in the
  * /events group. Its stop rule is [events] stop (auto = never for a run). */
@@ -43,5 +44,13 @@ typedef struct ae_run_result {
  * failure (err filled). res is filled in both cases as far as the run got. */
 AE_API int ae_run(const ae_scenario *s, const char *output_path, ae_run_result *res,
                   ae_error *err);
+
+/* ae_run that stops at the next step once *cancel (may be NULL) is non-zero, e.g. set by
+ * the caller's SIGINT handler: the file is then completed up to the last step, renamed to
+ * its final path with status = "interrupted", and the return is AE_ERR_INTERRUPTED
+ * (res->t_reached the time reached, res->output_path the file). */
+AE_API int ae_run_cancellable(const ae_scenario *s, const char *output_path,
+                              const volatile sig_atomic_t *cancel, ae_run_result *res,
+                              ae_error *err);
 
 #endif

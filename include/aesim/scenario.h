@@ -118,6 +118,7 @@ typedef struct ae_params {
   ae_method method;
   double rtol, atol, max_step;
   long max_steps;
+  double max_wall_seconds; /* wall-clock guard of one run, s (0: none) */
   /* [run] */
   double t_end, output_interval;
   /* [output] */

@@ -8,6 +8,8 @@
 #ifndef AESIM_SIMULATE_H
 #define AESIM_SIMULATE_H
 
+#include <signal.h>
+
 #include "aesim/api.h"
 #include "aesim/error.h"
 #include "aesim/model.h"
@@ -35,16 +37,22 @@ typedef struct ae_sim_observer {
 typedef struct ae_sim_options {
   int method; /* ae_method */
   double rtol, atol, max_step;
-  long max_steps;
+  long max_steps;           /* internal steps in the whole run, checked at every step */
   double t_end, output_interval;
+  double max_wall_seconds;  /* wall-clock guard (0: none), checked at every step */
+  /* Cancellation (may be NULL): when *cancel becomes non-zero (a signal handler of the
+   * caller sets it) the run stops at its next step with AE_ERR_INTERRUPTED, y_final and
+   * st->t_reached the last completed step. The library only reads it. */
+  const volatile sig_atomic_t *cancel;
 } ae_sim_options;
 
-/* Options from the scenario's [solver] and [run] sections. */
+/* Options from the scenario's [solver] and [run] sections (cancel = NULL). */
 AE_API void ae_sim_options_from_params(const ae_params *p, ae_sim_options *o);
 
 /* Integrate from y0 at t = 0. sample() is called at t = 0, every output_interval and at the
  * final time. Returns 0 (ran to t_end or stopped by an observer), AE_ERR_SOLVER (CVODE
- * failed: err says which flag at which time), or the observer's/model's code. st may be
+ * failed, the step budget or the wall-clock guard was used up: err says which and at
+ * which time), AE_ERR_INTERRUPTED (*cancel was set), or the observer's/model's code. st may be
  * NULL. y_final (may be NULL) receives the last state. */
 AE_API int ae_simulate(const ae_model *m, const double *y0, const ae_sim_options *o,
                        const ae_sim_observer *obs, double *y_final, ae_sim_stats *st,

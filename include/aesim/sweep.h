@@ -15,6 +15,7 @@
 #ifndef AESIM_SWEEP_H
 #define AESIM_SWEEP_H
 
+#include <signal.h>
 #include <stddef.h>
 #include "aesim/api.h"
 #include "aesim/error.h"
@@ -32,6 +33,14 @@ typedef struct ae_sweep_options {
   size_t n_sets;
   void (*progress)(void *user, size_t done, size_t total);
   void *progress_user;
+  /* Cancellation (may be NULL): once *cancel is non-zero no further run starts, the runs
+   * going stop at their next step, and ae_sweep_run returns AE_ERR_INTERRUPTED after
+   * closing the file as status = "interrupted" with every finished row. */
+  const volatile sig_atomic_t *cancel;
+  /* An earlier file of the same sweep (may be NULL): its finished rows are taken as they
+   * are and only the others run; the result is the uninterrupted sweep's. Not with
+   * trajectories. */
+  const char *resume;
 } ae_sweep_options;
 
 typedef struct ae_sweep_row {
@@ -59,12 +68,17 @@ typedef struct ae_sweep_result {
   /* Hysteresis: the range of values where the up and down runs both settled on motions of
    * clearly different amplitude (> 10 %); NaN if none (or not both directions). */
   double hysteresis_from, hysteresis_to;
+  int interrupted;          /* stopped by *cancel: rows not finished have AE_ERR_INTERRUPTED */
+  size_t n_finished;        /* rows with a result (finished here or taken from --resume) */
+  size_t n_resumed;         /* of those, taken from the --resume file */
 } ae_sweep_result;
 
 /* Run the sweep of the scenario file at path; output_path (may be NULL: no file) receives
  * the kind = sweep file (written on the calling thread, trajectories as runs finish).
  * Errors before any run: the parameter or a value (AE_ERR_INPUT naming the key); a failing
- * run is recorded in its row. */
+ * run is recorded in its row. Each finished row is written to the file as it finishes.
+ * AE_ERR_INTERRUPTED after a cancellation: *out is then set (the rows finished so far) and
+ * the file written as status = "interrupted". */
 AE_API int ae_sweep_run(const char *path, const ae_sweep_options *o, const char *output_path,
                         ae_sweep_result **out, ae_error *err);
 AE_API void ae_sweep_free(ae_sweep_result *r);

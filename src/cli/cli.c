@@ -19,6 +19,7 @@ int cli_exit_code(int status) {
   case AE_ERR_NUMERIC:
   case AE_ERR_NOT_FOUND: return EXIT_SOLVER;
   case AE_ERR_IO: return EXIT_IO;
+  case AE_ERR_INTERRUPTED: return EXIT_SIGNAL + (cli_signal_received() ? cli_signal_received() : 2);
   default: return EXIT_INTERNAL;
   }
 }
@@ -29,7 +30,8 @@ const char *cli_status_word(int status) {
   case EXIT_INPUT: return "bad_input";
   case EXIT_SOLVER: return "solver_failure";
   case EXIT_IO: return "io_failure";
-  default: return "internal_error";
+  case EXIT_INTERNAL: return "internal_error";
+  default: return "interrupted";
   }
 }
 

@@ -14,8 +14,17 @@ enum {
   EXIT_INPUT = 2,    /* bad input: scenario, polar, values; nothing written */
   EXIT_SOLVER = 3,   /* solver or numerical failure: output written and marked failed */
   EXIT_IO = 4,       /* cannot write or read a file */
-  EXIT_INTERNAL = 5  /* out of memory or another internal error */
+  EXIT_INTERNAL = 5, /* out of memory or another internal error */
+  EXIT_SIGNAL = 128  /* + the signal's number: interrupted, file marked interrupted */
 };
+
+/* Signals (cli_signal.c): SIGINT, SIGTERM, SIGHUP set the flag the library polls; a second
+ * one kills the process at once. */
+#include <signal.h>
+void cli_signals_install(void);
+const volatile sig_atomic_t *cli_cancel_flag(void);
+int cli_signal_received(void); /* the first signal's number, 0 if none */
+const char *cli_signal_name(void);
 
 int cli_exit_code(int status);
 const char *cli_status_word(int status);

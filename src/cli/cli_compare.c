@@ -194,7 +194,7 @@ int cli_compare(int argc, char **argv) {
     ae_compare_options o = {.speeds = speeds, .n_speeds = (size_t)a.n, .jobs = a.c.jobs,
                             .perturbation = a.perturbation, .amplitude = a.amplitude,
                             .search_tol = a.search_tol, .progress = cli_progress_update,
-                            .progress_user = &prog};
+                            .progress_user = &prog, .cancel = cli_cancel_flag()};
     status = ae_compare_run_all(s, &o, &r, &err);
     cli_progress_end(&prog);
   }
@@ -205,7 +205,9 @@ int cli_compare(int argc, char **argv) {
   /* A failed nonlinear run is exit 3, with the file written and marked failed. */
   int failed = 0;
   for (size_t i = 0; r && i < r->n_rows; i++) failed |= r->rows[i].run.status != 0;
-  if (status) cli_report("compare", &err);
+  if (status == AE_ERR_INTERRUPTED)
+    fprintf(stderr, "aesim compare: %s: %s; nothing written\n", cli_signal_name(), err.msg);
+  else if (status) cli_report("compare", &err);
   if (a.c.json) print_json(s, a.c.scenario, r, status ? status : (failed ? AE_ERR_SOLVER : 0), &err, written);
   else if (r) {
     print_table(s, r);

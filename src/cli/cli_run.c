@@ -103,9 +103,13 @@ int cli_run(int argc, char **argv) {
   ae_run_result res;
   memset(&res, 0, sizeof res);
   int status = ae_scenario_load(a.scenario, a.sets, a.n_sets, &s, &err);
-  if (!status) status = ae_run(s, a.output, &res, &err);
+  if (!status) status = ae_run_cancellable(s, a.output, cli_cancel_flag(), &res, &err);
   res.status = status;
-  if (status) cli_report("run", &err);
+  if (status == AE_ERR_INTERRUPTED)
+    fprintf(stderr, "aesim run: %s: %s; %s\n", cli_signal_name(), err.msg,
+            res.output_path[0] ? "the trajectory up to there is in the file (status = interrupted)"
+                               : "no file was written");
+  else if (status) cli_report("run", &err);
   if (a.json) print_run_json(s, a.scenario, &res, &err);
   else if (!status)
     printf("%s: t = %g s reached, peak |x| = %.6g m, peak |theta| = %.6g deg, %ld steps, "
@@ -115,7 +119,8 @@ int cli_run(int argc, char **argv) {
            res.stats.steps, res.wall_seconds, res.output_path, ae_verdict_name(res.verdict),
            res.events.settled ? "" : " (not settled)", res.events.evidence);
   else if (res.output_path[0])
-    fprintf(stderr, "aesim run: partial result written to %s (status = failed)\n", res.output_path);
+    fprintf(stderr, "aesim run: partial result written to %s (status = %s)\n", res.output_path,
+            status == AE_ERR_INTERRUPTED ? "interrupted" : "failed");
   ae_scenario_free(s);
   free(a.sets);
   return cli_exit_code(status);

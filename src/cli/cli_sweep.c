@@ -31,13 +31,22 @@ static const char SWEEP_USAGE[] =
     "  --json              JSON summary on stdout instead of the table\n"
     "  --trajectories      also store every run's trajectory and turning points\n"
     "  --set S.K=V         override a scenario key (repeatable)\n"
+    "  --resume FILE       continue an interrupted sweep from its file: its finished rows\n"
+    "                      are kept, the others run (same scenario, --param, --set and\n"
+    "                      flags; FILE may also be the -o output)\n"
+    "\n"
+    "Each row is written to the file as it finishes. SIGINT, SIGTERM or SIGHUP stop the\n"
+    "sweep at the next step of the runs going: the file keeps every finished row, with\n"
+    "status = interrupted (a second signal kills at once).\n"
     "\n"
     "exit codes: 0 ok, 1 usage, 2 bad input (nothing written), 3 a run failed (file\n"
-    "written with status = failed), 4 I/O failure, 5 internal error\n";
+    "written with status = failed), 4 I/O failure, 5 internal error, 128+N interrupted by\n"
+    "signal N (file written with status = interrupted)\n";
 
 typedef struct sweep_args {
   cli_common c;
   int continuation, both, trajectories, have_param;
+  const char *resume;
   char param[160];
   double from, to;
   long n;
@@ -61,8 +70,16 @@ static int sweep_option(void *ctx, const char *opt, const char *v) {
   if (!strcmp(opt, "--continuation")) a->continuation = 1;
   else if (!strcmp(opt, "--both-directions")) a->both = 1;
   else if (!strcmp(opt, "--trajectories")) a->trajectories = 1;
-  else if (strcmp(opt, "--param")) return CLI_OPT_UNKNOWN;
+  else if (!strcmp(opt, "--resume")) {
+    if (!v || !*v) return cli_option_error("sweep", "option '%s' needs the file of the earlier sweep", opt);
+    a->resume = v;
+    return CLI_OPT_VALUE;
+  } else if (strcmp(opt, "--param")) return CLI_OPT_UNKNOWN;
   else if (!v) return cli_option_error("sweep", "option '%s' needs a value", opt);
+  /* One swept key per sweep: a second --param used to replace the first silently. */
+  else if (a->have_param)
+    return cli_option_error("sweep", "--param given twice ('%s' and '%s'): a sweep varies one "
+                            "key; fix others with --set", a->param, v);
   else if (parse_param(v, a)) return CLI_OPT_ERROR;
   else {
     a->have_param = 1;
@@ -89,17 +106,21 @@ static void print_table(const char *name, const ae_sweep_result *r) {
     printf("%5zu %14.8g %4s  %-15s %13.6g %9.5g deg %11.6g %13.5g%s%s\n", i, w->value,
            w->direction > 0 ? "up" : "down", ae_verdict_name(w->verdict), w->amplitude_x,
            w->amplitude_theta * 180 / M_PI, w->frequency_hz, w->growth_rate,
-           w->settled ? "" : " (not settled)", w->status ? " FAILED" : "");
+           w->settled ? "" : " (not settled)",
+           w->status == AE_ERR_INTERRUPTED ? " (interrupted)" : w->status ? " FAILED" : "");
   }
   if (r->both_directions) {
-    if (isfinite(r->hysteresis_from))
+    if (r->interrupted)
+      printf("hysteresis: undetermined (the sweep was interrupted)\n");
+    else if (isfinite(r->hysteresis_from))
       printf("hysteresis: up and down sweeps settle on different motions for %s from %.8g to "
              "%.8g\n", r->param, r->hysteresis_from, r->hysteresis_to);
     else
       printf("hysteresis: none found (up and down sweeps agree within 10 %%)\n");
   }
   for (size_t i = 0; i < r->n_rows; i++)
-    if (r->rows[i].status) printf("row %zu failed: %s\n", i, r->rows[i].error);
+    if (r->rows[i].status && r->rows[i].status != AE_ERR_INTERRUPTED)
+      printf("row %zu failed: %s\n", i, r->rows[i].error);
 }
 
 static void print_json(const char *path, const ae_sweep_result *r, int status, const ae_error *err,
@@ -163,18 +184,25 @@ int cli_sweep(int argc, char **argv) {
                         .continuation = a.continuation, .both_directions = a.both,
                         .jobs = a.c.jobs, .trajectories = a.trajectories, .sets = a.c.sets,
                         .n_sets = a.c.n_sets, .progress = cli_progress_update,
-                        .progress_user = &prog};
+                        .progress_user = &prog, .cancel = cli_cancel_flag(),
+                        .resume = a.resume};
   ae_error err;
   ae_error_clear(&err);
   ae_sweep_result *r = NULL;
   int status = ae_sweep_run(a.c.scenario, &o, out, &r, &err);
   cli_progress_end(&prog);
   int failed = 0;
-  for (size_t i = 0; r && i < r->n_rows; i++) failed |= r->rows[i].status != 0;
-  if (status) cli_report("sweep", &err);
+  for (size_t i = 0; r && i < r->n_rows; i++)
+    failed |= r->rows[i].status != 0 && r->rows[i].status != AE_ERR_INTERRUPTED;
+  if (status == AE_ERR_INTERRUPTED)
+    fprintf(stderr, "aesim sweep: %s: %s; they are in %s (status = interrupted): continue "
+            "with the same command and --resume %s\n", cli_signal_name(), err.msg, out, out);
+  else if (status) cli_report("sweep", &err);
+  if (r && r->n_resumed)
+    fprintf(stderr, "aesim sweep: %zu rows taken from %s\n", r->n_resumed, a.resume);
   const char *slash = strrchr(a.c.scenario, '/');
   if (a.c.json) print_json(a.c.scenario, r, status ? status : (failed ? AE_ERR_SOLVER : 0), &err,
-                         status ? NULL : out);
+                         status && status != AE_ERR_INTERRUPTED ? NULL : out);
   else if (r) {
     print_table(slash ? slash + 1 : a.c.scenario, r);
     printf("-> %s\n", out);

@@ -2,7 +2,8 @@
  *
  * Exit codes: 0 success; 1 usage error; 2 bad input (scenario, polar, values);
  * 3 solver failure (the output file is written and marked failed); 4 I/O failure;
- * 5 internal error (out of memory). */
+ * 5 internal error (out of memory); 128 + N interrupted by signal N (the file completed up to
+ * there, status = "interrupted"). */
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -27,17 +28,20 @@ static const char USAGE[] =
     "  -h, --help        this help (aesim COMMAND --help for a command's)\n"
     "  --version         program and output schema version\n"
     "\n"
-    "exit codes: 0 ok, 1 usage, 2 bad input, 3 solver failure, 4 I/O failure, 5 internal\n";
+    "exit codes: 0 ok, 1 usage, 2 bad input, 3 solver failure, 4 I/O failure, 5 internal,\n"
+    "  128+N interrupted by signal N (SIGINT 130, SIGTERM 143, SIGHUP 129: the file is\n"
+    "  completed up to there with status = interrupted; a second signal kills at once)\n";
 
 static const struct {
   const char *name;
   int (*run)(int argc, char **argv);
+  int cancellable;
 } COMMANDS[] = {
-    {"run", cli_run},
-    {"linear", cli_linear},
-    {"compare", cli_compare},
-    {"sweep", cli_sweep},
-    {"keys", cli_keys},
+    {"run", cli_run, 1},
+    {"linear", cli_linear, 0},
+    {"compare", cli_compare, 1},
+    {"sweep", cli_sweep, 1},
+    {"keys", cli_keys, 0},
 };
 
 /* A summary nobody received is a failure: `aesim run S --json > /dev/full` must not exit 0.
@@ -66,7 +70,12 @@ int main(int argc, char **argv) {
     return finish_stdout(EXIT_OK);
   }
   for (size_t i = 0; i < sizeof COMMANDS / sizeof COMMANDS[0]; i++)
-    if (!strcmp(cmd, COMMANDS[i].name)) return finish_stdout(COMMANDS[i].run(argc - 2, argv + 2));
+    if (!strcmp(cmd, COMMANDS[i].name)) {
+      /* The commands that run long stop cleanly on a signal; linear and keys are short
+       * and write only complete files, so the default (die at once) is right for them. */
+      if (COMMANDS[i].cancellable) cli_signals_install();
+      return finish_stdout(COMMANDS[i].run(argc - 2, argv + 2));
+    }
   fprintf(stderr, "aesim: unknown command '%s'\n%s", cmd, USAGE);
   return EXIT_USAGE;
 }

@@ -1,0 +1,123 @@
+#!/bin/bash
+# Interrupts keep data (issue 14, part 2): SIGINT, SIGTERM and SIGHUP end a run at the next
+# step with its file complete, readable and marked status = "interrupted" with the time
+# reached, exit 128 + the signal; a second signal kills at once and leaves no file at the
+# final path; a sweep keeps every finished row and --resume gives the uninterrupted result.
+# Usage: test_interrupt.sh AESIM SRCDIR
+set -u
+set -m # job control: background jobs get SIGINT (a non-interactive shell would ignore it)
+AESIM=$1
+SRC=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { echo "ok   $1"; pass=$((pass + 1)); }
+bad() { echo "FAIL $1"; fail=$((fail + 1)); }
+PY=/usr/bin/python3
+have_h5py=0
+$PY -c "import h5py, numpy" 2> /dev/null && have_h5py=1
+
+S=$SRC/scenarios
+# A run far longer than the test: t_end 1e5 s, samples every 0.1 s, a budget that allows it.
+LONG=(--set run.t_end=100000 --set run.output_interval=0.1 --set solver.max_steps=1000000000)
+
+# run_and_signal SIG WANT_RC NAME
+run_and_signal() {
+  local sig=$1 want=$2 name=$3
+  rm -f "$T/run.h5"
+  "$AESIM" run "$S/naca0012_above_flutter.ini" "${LONG[@]}" -o "$T/run.h5" --json > "$T/out.json" 2> "$T/err" &
+  local pid=$!
+  sleep 1
+  kill -"$sig" $pid
+  wait $pid
+  local rc=$?
+  if [ $rc -ne "$want" ]; then bad "$name: exit $rc, expected $want: $(cat "$T/err")"; return; fi
+  if ! grep -q "interrupted at t = " "$T/err"; then bad "$name: message: $(cat "$T/err")"; return; fi
+  grep -q '"status":"interrupted"' "$T/out.json" && ok "$name: exit $rc, --json status interrupted: $(head -c 160 "$T/err")" \
+    || bad "$name: JSON $(head -c 300 "$T/out.json")"
+  if [ $have_h5py -eq 1 ]; then
+    $PY - "$T/run.h5" <<'EOF' && ok "$name: the file is readable, status = interrupted, trajectory up to t_reached < t_end" || bad "$name: file check"
+import h5py, sys, numpy as np
+f = h5py.File(sys.argv[1], 'r')
+assert f.attrs['status'] == 'interrupted', f.attrs['status']
+assert 'interrupted at t = ' in f.attrs['interruption']
+tr = f['run'].attrs['t_reached']
+t = f['trajectory/time'][:]
+assert 0 < tr < 1e5 and t[-1] == tr and np.all(np.diff(t) > 0), (tr, t[-3:])
+n = len(t)
+assert all(len(f['trajectory'][c]) == n for c in f['trajectory'].attrs['channels'])
+assert f['events'].attrs['verdict'] in ('growing', 'limit_cycle', 'irregular', 'decaying')
+print('   t_reached %.6g s, %d samples, verdict %s' % (tr, n, f['events'].attrs['verdict']))
+EOF
+  elif [ -f "$T/run.h5" ]; then ok "$name: file at the final path (h5py not available: contents not checked)"
+  else bad "$name: no file"; fi
+}
+run_and_signal INT 130 "SIGINT"
+run_and_signal TERM 143 "SIGTERM"
+run_and_signal HUP 129 "SIGHUP"
+
+# A second signal kills at once: the process dies by the signal and nothing is at the
+# final path (only the hidden temporary file may remain). The second is another signal,
+# because two pending SIGINTs would merge into one; sent right after the first, it arrives
+# while the first is still being acted on.
+rm -f "$T/run2.h5"
+"$AESIM" run "$S/naca0012_above_flutter.ini" "${LONG[@]}" -o "$T/run2.h5" > /dev/null 2> "$T/err" &
+pid=$!
+sleep 1
+kill -INT $pid
+kill -TERM $pid
+wait $pid
+rc=$?
+if [ ! -e "$T/run2.h5" ] && { [ $rc -eq 143 ] || [ $rc -eq 130 ]; }; then ok "second signal: killed at once by a signal (exit $rc), no file at the final path"
+else bad "second signal: exit $rc, final file exists: $([ -e "$T/run2.h5" ] && echo yes || echo no)"; fi
+rm -f "$T"/.aesim-*.partial
+
+# A sweep interrupted, then resumed: the same rows as the uninterrupted sweep.
+SW=(sweep "$S/square_prism_galloping.ini" --param flow.U=1.6:3:6 --both-directions)
+"$AESIM" "${SW[@]}" -o "$T/full.h5" > /dev/null 2>&1 || bad "uninterrupted sweep"
+"$AESIM" "${SW[@]}" -o "$T/int.h5" > /dev/null 2> "$T/err" &
+pid=$!
+sleep 1.5 # about 0.2 s a row: some rows finish, not all 12
+kill -TERM $pid
+wait $pid
+rc=$?
+[ $rc -eq 143 ] && grep -q -- "--resume" "$T/err" && ok "sweep SIGTERM: exit 143: $(head -c 200 "$T/err")" \
+  || bad "sweep SIGTERM: exit $rc: $(cat "$T/err")"
+cp "$T/int.h5" "$T/int_copy.h5"
+"$AESIM" "${SW[@]}" --resume "$T/int.h5" -o "$T/int.h5" > /dev/null 2> "$T/err"
+rc=$?
+[ $rc -eq 0 ] && grep -q "rows taken from" "$T/err" && ok "sweep --resume: exit 0: $(head -c 120 "$T/err")" \
+  || bad "sweep --resume: exit $rc: $(cat "$T/err")"
+if [ $have_h5py -eq 1 ]; then
+  $PY - "$T/int_copy.h5" "$T/full.h5" "$T/int.h5" <<'EOF' && ok "resumed sweep = uninterrupted sweep: every row channel bit for bit, hysteresis the same" || bad "resumed sweep differs"
+import h5py, sys, numpy as np
+i, a, b = (h5py.File(p, 'r') for p in sys.argv[1:])
+assert i.attrs['status'] == 'interrupted', i.attrs['status']
+k = len(i['sweep/completed/index'])
+assert 0 < k < 12, k   # some rows finished before the signal, not all
+print('   %d of 12 rows finished before SIGTERM' % k)
+assert a.attrs['status'] == 'complete' and b.attrs['status'] == 'complete'
+for c in a['sweep/rows'].attrs['channels']:
+    x, y = a['sweep/rows'][c][:], b['sweep/rows'][c][:]
+    assert np.array_equal(x, y, equal_nan=True), (c, x, y)
+for c in ('hysteresis_from', 'hysteresis_to'):
+    assert a['sweep'].attrs[c] == b['sweep'].attrs[c], c
+assert list(a['sweep/verdicts'][:]) == list(b['sweep/verdicts'][:])
+assert len(b['sweep/completed/index']) == 12
+EOF
+else
+  echo "skip resume comparison: /usr/bin/python3 with h5py not available"
+fi
+# Resuming from the file of another sweep is refused.
+"$AESIM" sweep "$S/square_prism_galloping.ini" --param flow.U=1.6:3:7 --both-directions --resume "$T/int_copy.h5" -o "$T/other.h5" > /dev/null 2> "$T/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "another sweep" "$T/err" && [ ! -e "$T/other.h5" ] && ok "resume of another sweep: exit 2: $(head -c 160 "$T/err")" \
+  || bad "resume of another sweep: exit $rc: $(cat "$T/err")"
+mkfifo "$T/fifo"
+timeout 5 "$AESIM" "${SW[@]}" --resume "$T/fifo" -o "$T/other.h5" > /dev/null 2> "$T/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "FIFO" "$T/err" && ok "resume from a FIFO: exit 2 without blocking" || bad "resume from a FIFO: exit $rc: $(cat "$T/err")"
+
+echo "$pass checks, $fail failed"
+[ $fail -eq 0 ]
