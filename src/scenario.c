@@ -16,7 +16,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #define DEG (M_PI / 180.0)
 #define AE_STR2(x) #x
@@ -210,9 +212,10 @@ static const key_def KEYS[] = {
     NUM("solver", "rtol", rtol, "1e-8", "-", KF_POS, "relative tolerance"),
     NUM("solver", "atol", atol, "1e-10", "state units", KF_POS, "absolute tolerance"),
     NUM("solver", "max_step", max_step, "0", "s", KF_NONNEG, "largest step, 0 = no limit"),
-    {"solver", "max_steps", KK_INT, P(max_steps), "1000000", "-",
-     "largest total number of internal steps before the run is stopped as failed", KF_POS, NULL,
-     0},
+    {"solver", "max_steps", KK_INT, P(max_steps), NULL, "-",
+     "largest total number of internal steps before the run is stopped as failed (checked at "
+     "every step); default 1e4 steps per period of the fastest structural mode over t_end, at "
+     "least 1e6", KF_POS, NULL, 0},
     NUM("solver", "max_wall_seconds", max_wall_seconds, "0", "s", KF_NONNEG,
         "wall-clock guard: a run still going after this long is stopped as failed, with "
         "the time reached (checked at every step; 0 = no limit)"),
@@ -379,6 +382,9 @@ int ae_scenario_aero_model(size_t i, const char **name, const char **summary) {
   return AE_OK;
 }
 
+/* The physical range of a numeric key as text (defined with the range table below). */
+static void format_range_of(const char *section, const char *key, char *buf, size_t size);
+
 int ae_scenario_key(size_t i, ae_key_doc *doc) {
   if (i >= ae_scenario_key_count() || !doc) return AE_ERR_RANGE;
   size_t am = aero_model_key_position(), na = aero_key_total();
@@ -394,6 +400,9 @@ int ae_scenario_key(size_t i, ae_key_doc *doc) {
         doc->default_value = k->def;
         doc->meaning = k->meaning;
         doc->model = ae_aero_models[m]->name;
+        doc->range[0] = '\0';
+        if (k->kind == AE_KEY_NUM || k->kind == AE_KEY_DEG || k->kind == AE_KEY_INT)
+          format_range_of("aero", k->key, doc->range, sizeof doc->range);
         return AE_OK;
       }
       j -= ae_aero_models[m]->nkeys;
@@ -405,6 +414,9 @@ int ae_scenario_key(size_t i, ae_key_doc *doc) {
   doc->units = k->units;
   doc->default_value = k->def;
   doc->meaning = k->meaning;
+  doc->range[0] = '\0';
+  if (k->kind == KK_NUM || k->kind == KK_DEG || k->kind == KK_INT)
+    format_range_of(k->section, k->key, doc->range, sizeof doc->range);
   return AE_OK;
 }
 
@@ -614,13 +626,137 @@ static int apply_override(ae_scenario *s, const char *ov, int index, ae_error *e
 
 /* ---------------------------------------------------------------- values */
 
+/* Why a value is not a number a scenario accepts (parse_double's codes). */
+enum { NUM_MALFORMED = -1, NUM_OVERFLOW = -2, NUM_UNDERFLOW = -3 };
+
+/* A decimal number only: [+-] digits [. digits] [e [+-] digits]. strtod alone also takes
+ * hexadecimal (0x10), inf, nan and infinity, which a scenario should never mean. */
+static int is_decimal(const char *v) {
+  const char *c = v;
+  if (*c == '+' || *c == '-') c++;
+  int digits = 0;
+  while (isdigit((unsigned char)*c)) c++, digits++;
+  if (*c == '.') {
+    c++;
+    while (isdigit((unsigned char)*c)) c++, digits++;
+  }
+  if (!digits) return 0;
+  if (*c == 'e' || *c == 'E') {
+    c++;
+    if (*c == '+' || *c == '-') c++;
+    if (!isdigit((unsigned char)*c)) return 0;
+    while (isdigit((unsigned char)*c)) c++;
+  }
+  return *c == '\0';
+}
+
 static int parse_double(const char *v, double *out) {
+  if (!is_decimal(v)) return NUM_MALFORMED;
   char *end;
   errno = 0;
   double d = strtod(v, &end);
-  if (end == v || *end || errno == ERANGE || !isfinite(d)) return -1;
+  if (end == v || *end) return NUM_MALFORMED;
+  if (errno == ERANGE || !isfinite(d)) return fabs(d) > 1 ? NUM_OVERFLOW : NUM_UNDERFLOW;
   *out = d;
   return 0;
+}
+
+/* The message part for a parse_double failure. */
+static const char *number_problem(int code) {
+  switch (code) {
+  case NUM_OVERFLOW: return "is too large for a double";
+  case NUM_UNDERFLOW: return "is too close to zero to be represented accurately (below 2.2e-308)";
+  default: return "is not a finite number";
+  }
+}
+
+/* ---------------------------------------------------------------- physical ranges */
+
+/* The physical range of every numeric key, as written in the scenario (degrees for _deg
+ * keys): resolve time refuses anything outside with the file, line, key, value and range.
+ * The bounds are wide (what any section in any wind could have) but finite, so that a
+ * mistyped or absurd value (flow.U = 9223372036854775808, a polar cd0 of 1e18) is refused
+ * at once instead of running for minutes. open_lo/open_hi: the bound itself is excluded. */
+typedef struct key_range {
+  const char *section, *key;
+  double lo, hi;
+  int open_lo, open_hi;
+} key_range;
+
+static const key_range RANGES[] = {
+    {"structure", "m", 0, 1e7, 1, 0},          {"structure", "J", 0, 1e7, 1, 0},
+    {"structure", "x_cg", -100, 100, 0, 0},     {"structure", "static_unbalance", -1e8, 1e8, 0, 0},
+    {"structure", "k_x", 0, 1e12, 0, 0},        {"structure", "c_x", 0, 1e10, 0, 0},
+    {"structure", "zeta_x", 0, 10, 0, 0},       {"structure", "k_theta", 0, 1e12, 0, 0},
+    {"structure", "c_theta", 0, 1e10, 0, 0},    {"structure", "zeta_theta", 0, 10, 0, 0},
+    {"structure", "k", 0, 1e12, 0, 0},          {"structure", "c", 0, 1e10, 0, 0},
+    {"structure", "l", 0, 100, 1, 0},           {"structure", "k_y", 0, 1e12, 0, 0},
+    {"structure", "c_y", 0, 1e10, 0, 0},        {"structure", "zeta_y", 0, 10, 0, 0},
+    {"nonlinear", "k3_x", -1e15, 1e15, 0, 0},   {"nonlinear", "k3_theta", -1e15, 1e15, 0, 0},
+    {"nonlinear", "k3_y", -1e15, 1e15, 0, 0},   {"nonlinear", "freeplay_x", 0, 10, 0, 0},
+    {"nonlinear", "freeplay_theta_deg", 0, 90, 0, 0}, {"nonlinear", "freeplay_y", 0, 10, 0, 0},
+    {"geometry", "chord", 0, 1000, 1, 0},       {"geometry", "area", 0, 1e5, 1, 0},
+    {"geometry", "b1", -1000, 1000, 0, 0},      {"geometry", "elastic_axis", 0, 1, 0, 0},
+    {"flow", "rho", 0, 1e4, 1, 0},               {"flow", "U", 0, 1000, 0, 0},
+    {"flow", "alpha0_deg", -180, 180, 0, 0},
+    {"polar", "moment_reference", 0, 1, 0, 0},  {"polar", "cl0", -10, 10, 0, 0},
+    {"polar", "cl_alpha", -100, 100, 0, 0},     {"polar", "cd0", 0, 10, 0, 0},
+    {"polar", "cd2", 0, 1000, 0, 0},            {"polar", "cm0", -10, 10, 0, 0},
+    {"polar", "cm_alpha", -100, 100, 0, 0},     {"polar", "A1", -1e8, 1e8, 0, 0},
+    {"polar", "A3", -1e8, 1e8, 0, 0},           {"polar", "A5", -1e8, 1e8, 0, 0},
+    {"polar", "A7", -1e8, 1e8, 0, 0},
+    {"initial", "x", -1000, 1000, 0, 0},        {"initial", "theta_deg", -180, 180, 0, 0},
+    {"initial", "y", -1000, 1000, 0, 0},        {"initial", "xdot", -1e4, 1e4, 0, 0},
+    {"initial", "thetadot_deg_s", -1e6, 1e6, 0, 0}, {"initial", "ydot", -1e4, 1e4, 0, 0},
+    {"solver", "rtol", 1e-14, 0.1, 0, 0},       {"solver", "atol", 1e-30, 1, 0, 0},
+    {"solver", "max_step", 0, 1e7, 0, 0},       {"solver", "max_wall_seconds", 0, 1e7, 0, 0},
+    {"run", "t_end", 0, 1e8, 1, 0},             {"run", "output_interval", 0, 1e8, 1, 0},
+    {"typical_section", "mu", 0, 1e5, 1, 0},    {"typical_section", "a_h", -1, 1, 1, 1},
+    {"typical_section", "x_alpha", -10, 10, 0, 0}, {"typical_section", "r_alpha", 0, 10, 1, 0},
+    {"typical_section", "omega_bar", 0, 100, 1, 0}, {"typical_section", "zeta_h", 0, 10, 0, 0},
+    {"typical_section", "zeta_alpha", 0, 10, 0, 0}, {"typical_section", "U_star", 0, 1000, 0, 0},
+    {"typical_section", "semichord", 0, 1000, 1, 0}, {"typical_section", "omega_alpha", 0, 1e5, 1, 0},
+    {"events", "theta_max_deg", 0, 180, 0, 0},  {"events", "x_max", 0, 1e4, 0, 0},
+    {"events", "lco_tol", 0, 1, 1, 0},          {"events", "neutral_tol", 0, 1, 1, 0},
+    {"events", "growth_tol", 0, 1, 1, 0},       {"events", "divergence_factor", 0, 1e6, 1, 0},
+    {"events", "rest_fraction", 0, 1, 1, 1},
+    {"gust", "w0", -1000, 1000, 0, 0},          {"gust", "length", 0, 1e6, 1, 0},
+    {"gust", "start_time", 0, 1e8, 0, 0},       {"gust", "start_position", 0, 1e9, 0, 0},
+    {"gust", "sigma_w", 0, 100, 0, 0},          {"gust", "sigma_u", 0, 100, 0, 0},
+    {"gust", "length_scale_w", 0, 1e6, 1, 0},   {"gust", "length_scale_u", 0, 1e6, 1, 0},
+    {"gust", "f_min", 0, 1e6, 1, 0},            {"gust", "f_max", 0, 1e6, 1, 0},
+    /* integers */
+    {"solver", "max_steps", 1, 1e12, 0, 0},     {"events", "window", 1, 10000, 0, 0},
+    {"events", "lco_cycles", 1, 10000, 0, 0},   {"gust", "seed", 1, 9e15, 0, 0},
+    {"gust", "harmonics", 1, 100000, 0, 0},
+};
+
+/* Keys without an entry (an aerodynamic model's own numbers): at least finite and not
+ * absurd. */
+static const key_range GENERIC_RANGE = {NULL, NULL, -1e15, 1e15, 0, 0};
+
+static const key_range *key_range_of(const char *section, const char *key) {
+  for (size_t i = 0; i < sizeof RANGES / sizeof RANGES[0]; i++)
+    if (!strcmp(RANGES[i].section, section) && !strcmp(RANGES[i].key, key)) return &RANGES[i];
+  return &GENERIC_RANGE;
+}
+
+static void format_range_of(const char *section, const char *key, char *buf, size_t size) {
+  const key_range *r = key_range_of(section, key);
+  snprintf(buf, size, "%s%g, %g%s", r->open_lo ? "(" : "[", r->lo, r->hi, r->open_hi ? ")" : "]");
+}
+
+static int in_range(const key_range *r, double d) {
+  return (r->open_lo ? d > r->lo : d >= r->lo) && (r->open_hi ? d < r->hi : d <= r->hi);
+}
+
+static int range_error(const key_def *k, const key_range *r, const char *value, const char *source,
+                       int line, const char *full, ae_error *err) {
+  const char *u = strcmp(k->units, "-") ? k->units : "";
+  return ae_error_set(err, AE_ERR_INPUT, source, line, full,
+                      "%s = %s%s%s is outside the physical range %s%g, %g%s%s%s", k->key, value,
+                      *u ? " " : "", u, r->open_lo ? "(" : "[", r->lo, r->hi,
+                      r->open_hi ? ")" : "]", *u ? " " : "", u);
 }
 
 /* "v1, v2, ..." into v[0..*n−1], at most max values, every one a finite number obeying the
@@ -640,10 +776,14 @@ static int parse_reals(const key_def *k, const char *value, double *v, size_t ma
     if (*n == max)
       return ae_error_set(err, AE_ERR_INPUT, source, line, full, "more than %zu values; %s",
                           max, too_many);
-    if (parse_double(t, &d))
+    int pc = parse_double(t, &d);
+    if (pc)
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                          "value %zu '%s' is not a finite number (expected %s)", *n + 1, t,
+                          "value %zu '%s' %s (expected %s)", *n + 1, t, number_problem(pc),
                           example);
+    if (!(fabs(d) <= 1e15))
+      return ae_error_set(err, AE_ERR_INPUT, source, line, full,
+                          "value %zu '%s' is outside the range [-1e15, 1e15]", *n + 1, t);
     if ((k->flags & KF_POS) && !(d > 0))
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
                           "value %zu of %s must be > 0, got %s", *n + 1, k->key, t);
@@ -715,10 +855,11 @@ static int parse_into(const key_def *k, const char *value, void *target, const c
   case KK_NUM:
   case KK_DEG: {
     double d;
-    if (parse_double(value, &d))
+    int pc = parse_double(value, &d);
+    if (pc)
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                          "'%s' is not a finite number (expected %s in %s)", value,
-                          k->meaning, k->units);
+                          "'%s' %s (expected %s in %s, written as a decimal such as 12.5 or "
+                          "1.25e1)", value, number_problem(pc), k->meaning, k->units);
     if ((k->flags & KF_POS) && !(d > 0))
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
                           "%s must be > 0 (%s), got %s", k->key, k->units, value);
@@ -728,6 +869,8 @@ static int parse_into(const key_def *k, const char *value, void *target, const c
     if ((k->flags & KF_FRAC) && (d < 0 || d > 1))
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
                           "%s must be a chord fraction within [0, 1], got %s", k->key, value);
+    const key_range *r = key_range_of(k->section, k->key);
+    if (!in_range(r, d)) return range_error(k, r, value, source, line, full, err);
     if (k->kind == KK_DEG) d *= DEG;
     memcpy(target, &d, sizeof d);
     return AE_OK;
@@ -735,10 +878,18 @@ static int parse_into(const key_def *k, const char *value, void *target, const c
   case KK_INT: {
     char *end;
     errno = 0;
-    long l = strtol(value, &end, 10);
-    if (end == value || *end || errno == ERANGE || l <= 0)
+    /* Decimal digits only: strtol would skip leading blanks and accept "+". */
+    int digits = value[0] != '\0';
+    for (const char *c = value; *c; c++) digits &= isdigit((unsigned char)*c) != 0;
+    long l = digits ? strtol(value, &end, 10) : 0;
+    if (digits && errno == ERANGE)
       return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                          "'%s' is not a positive integer", value);
+                          "'%s' is too large for an integer", value);
+    if (!digits || *end || l <= 0)
+      return ae_error_set(err, AE_ERR_INPUT, source, line, full,
+                          "'%s' is not a positive integer (decimal digits only)", value);
+    const key_range *r = key_range_of(k->section, k->key);
+    if (!in_range(r, (double)l)) return range_error(k, r, value, source, line, full, err);
     memcpy(target, &l, sizeof l);
     return AE_OK;
   }
@@ -1287,6 +1438,25 @@ static int resolve_gust(ae_scenario *s, ae_error *err) {
   return AE_OK;
 }
 
+/* The fastest uncoupled structural frequency, Hz: max over the moving dofs of
+ * sqrt(K_ii/M_ii)/2 pi (0 when nothing has stiffness). */
+static double fastest_structural_hz(const ae_params *p) {
+  double f = 0;
+  for (int k = 0; k < AE_MAX_DOFS; k++)
+    if (ae_params_dof_moving(p, (ae_dof_kind)k) && p->mass[k][k] > 0 && p->stiffness[k][k] > 0)
+      f = fmax(f, sqrt(p->stiffness[k][k] / p->mass[k][k]) / (2 * M_PI));
+  return f;
+}
+
+/* The default solver.max_steps: 10^4 steps per period of the fastest structural mode over
+ * t_end (a run at rtol 1e-8 needs some hundreds), at least 10^6. A fixed 10^6 ended
+ * legitimate long runs as failed; this scales with the work asked for, while a scenario
+ * whose solution needs ever smaller steps is still stopped. */
+static long default_step_budget(const ae_params *p) {
+  double n = 1e4 * fastest_structural_hz(p) * p->t_end;
+  return n > 1e6 ? (n < 1e12 ? (long)n : (long)1e12) : 1000000L;
+}
+
 static int resolve(ae_scenario *s, ae_error *err) {
   alt_values alt;
   int rc = apply_defaults_and_entries(s, &alt, err);
@@ -1305,6 +1475,7 @@ static int resolve(ae_scenario *s, ae_error *err) {
   if ((rc = resolve_aero_keys(s, err)) || (rc = resolve_gust(s, err))) return rc;
   if ((rc = require(s, err, "run", "t_end", "the simulated time (s)"))) return rc;
   if (!given(s, "run", "output_interval")) s->p.output_interval = s->p.t_end / 2000.0;
+  if (!given(s, "solver", "max_steps")) s->p.max_steps = default_step_budget(&s->p);
   if (!given(s, "output", "path")) snprintf(s->p.output_path, sizeof s->p.output_path, "%s.h5", s->name);
   return ae_scenario_check(s, err);
 }
@@ -1402,8 +1573,26 @@ int ae_scenario_parse(const char *name, const char *text, const char *base_dir,
 int ae_scenario_load(const char *path, const char *const *overrides, size_t n_overrides,
                      ae_scenario **out, ae_error *err) {
   *out = NULL;
-  FILE *f = fopen(path, "rb");
-  if (!f) return ae_error_set(err, AE_ERR_IO, path, 0, NULL, "cannot open scenario: %s", strerror(errno));
+  /* Opened non-blocking and checked with fstat before any read: a FIFO given as the
+   * scenario would otherwise block fopen for ever, and a directory gave a bare "read
+   * error". A scenario that cannot be opened is bad input (exit 2), like a missing polar. */
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
+    return ae_error_set(err, AE_ERR_INPUT, path, 0, NULL, "cannot open the scenario: %s",
+                        strerror(errno));
+  struct stat st;
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    int is_dir = S_ISDIR(st.st_mode), is_fifo = S_ISFIFO(st.st_mode);
+    close(fd);
+    return ae_error_set(err, AE_ERR_INPUT, path, 0, NULL, "the scenario is %s: expected a "
+                        "regular text file (INI, docs/scenario.md)",
+                        is_dir ? "a directory" : is_fifo ? "a FIFO" : "not a regular file");
+  }
+  FILE *f = fdopen(fd, "rb");
+  if (!f) {
+    close(fd);
+    return ae_error_set(err, AE_ERR_IO, path, 0, NULL, "cannot open the scenario: %s", strerror(errno));
+  }
   char *text = malloc(MAX_FILE + 1);
   if (!text) {
     fclose(f);
@@ -1414,7 +1603,7 @@ int ae_scenario_load(const char *path, const char *const *overrides, size_t n_ov
   fclose(f);
   if (read_error) {
     free(text);
-    return ae_error_set(err, AE_ERR_IO, path, 0, NULL, "read error");
+    return ae_error_set(err, AE_ERR_IO, path, 0, NULL, "read error: %s", strerror(errno ? errno : EIO));
   }
   if (n > MAX_FILE) {
     free(text);

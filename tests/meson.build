@@ -36,6 +36,8 @@ test('output_faults', bash, args : [files('test_output_faults.sh'), aesim_exe,
   meson.project_source_root()], env : test_env, timeout : 120)
 test('interrupt', bash, args : [files('test_interrupt.sh'), aesim_exe,
   meson.project_source_root()], env : test_env, timeout : 120)
+test('no_hangs', bash, args : [files('test_no_hangs.sh'), aesim_exe,
+  meson.project_source_root()], env : test_env, timeout : 120)
 test('cli_events', bash, args : [files('test_cli_events.sh'), aesim_exe,
   meson.project_source_root()], env : test_env, timeout : 120)
 

@@ -197,6 +197,8 @@ typedef struct ae_key_doc {
   const char *default_value; /* NULL: required (or see meaning) */
   const char *meaning;
   const char *model; /* the aerodynamic model whose own key this is (section aero), or NULL */
+  char range[64];    /* numeric keys: the physical range values are checked against, as
+                        "[lo, hi]" ("(" / ")" for an excluded bound), in the key's units */
 } ae_key_doc;
 AE_API size_t ae_scenario_key_count(void);
 /* The aerodynamic models [aero] model can name: name and one-line summary of model i <

@@ -152,8 +152,9 @@ int cli_keys(int argc, char **argv) {
       last = d.section;
     }
     char meaning[1024];
-    snprintf(meaning, sizeof meaning, "%s%s%s%s", d.model ? "model = " : "", d.model ? d.model : "",
-             d.model ? ": " : "", d.meaning);
+    snprintf(meaning, sizeof meaning, "%s%s%s%s%s%s%s", d.model ? "model = " : "",
+             d.model ? d.model : "", d.model ? ": " : "", d.meaning, d.range[0] ? " (range " : "",
+             d.range, d.range[0] ? ")" : "");
     if (markdown)
       printf("| `%s` | %s | %s | %s |\n", d.key, d.units, d.default_value ? d.default_value : "—",
              meaning);
