@@ -718,16 +718,17 @@ static const key_range RANGES[] = {
     {"typical_section", "semichord", 0, 1000, 1, 0}, {"typical_section", "omega_alpha", 0, 1e5, 1, 0},
     {"events", "theta_max_deg", 0, 180, 0, 0},  {"events", "x_max", 0, 1e4, 0, 0},
     {"events", "lco_tol", 0, 1, 1, 0},          {"events", "neutral_tol", 0, 1, 1, 0},
-    {"events", "growth_tol", 0, 1, 1, 0},       {"events", "divergence_factor", 0, 1e6, 1, 0},
+    {"events", "growth_tol", 0, 1, 1, 0},       {"events", "divergence_factor", 1, 1e6, 1, 0},
     {"events", "rest_fraction", 0, 1, 1, 1},
     {"gust", "w0", -1000, 1000, 0, 0},          {"gust", "length", 0, 1e6, 1, 0},
     {"gust", "start_time", 0, 1e8, 0, 0},       {"gust", "start_position", 0, 1e9, 0, 0},
     {"gust", "sigma_w", 0, 100, 0, 0},          {"gust", "sigma_u", 0, 100, 0, 0},
     {"gust", "length_scale_w", 0, 1e6, 1, 0},   {"gust", "length_scale_u", 0, 1e6, 1, 0},
     {"gust", "f_min", 0, 1e6, 1, 0},            {"gust", "f_max", 0, 1e6, 1, 0},
-    /* integers */
-    {"solver", "max_steps", 1, 1e12, 0, 0},     {"events", "window", 1, 10000, 0, 0},
-    {"events", "lco_cycles", 1, 10000, 0, 0},   {"gust", "seed", 1, 9e15, 0, 0},
+    /* integers (window, lco_cycles, divergence_factor and rest_fraction as events.c checks
+     * them, so that a scenario's value is refused here, at its line) */
+    {"solver", "max_steps", 1, 1e12, 0, 0},     {"events", "window", 4, 100000, 0, 0},
+    {"events", "lco_cycles", 2, 100000, 0, 0},   {"gust", "seed", 1, 9e15, 0, 0},
     {"gust", "harmonics", 1, 100000, 0, 0},
 };
 

@@ -53,7 +53,7 @@ expect 2 "key 'structure.m'.*must be > 0" "sweep of a negative mass" -- "$AESIM"
 expect 2 "key 'flow.Uu'.*unknown key" "sweep of an unknown key" -- "$AESIM" sweep "$PRISM" --param flow.Uu=1:2:3 -o "$T/s.h5"
 expect 2 "key 'polar.model'.*not a|not one of" "sweep of a choice key" -- "$AESIM" sweep "$PRISM" --param polar.model=1:2:2 -o "$T/s.h5"
 expect 2 "key 'flow.U'.*>= 0" "compare at a negative speed" -- "$AESIM" compare "$PRISM" --speeds -1:2:3 -o "$T/c.h5"
-expect 2 "key 'events.window'.*4 to 100000" "run with events.window = 2" -- "$AESIM" run "$PRISM" --set events.window=2 -o "$T/r.h5"
+expect 2 "key 'events.window'.*(4 to 100000|\[4, 100000\])" "run with events.window = 2" -- "$AESIM" run "$PRISM" --set events.window=2 -o "$T/r.h5"
 expect 2 "key 'events.stop'.*not one of: auto, never, sign, steady" "run with events.stop = soon" -- "$AESIM" run "$PRISM" --set events.stop=soon -o "$T/r.h5"
 
 if have_py; then
