@@ -171,6 +171,13 @@ static int validate_rows(const origin *o, const double *a, const double *const c
                          "%s = %g is not finite; expected a finite number", table_keys[k],
                          col[k][i]);
     }
+    /* An angle of attack is defined on one turn: a row beyond +-180 deg (a table given in
+     * radians by mistake as degrees, or 0..360) would be silently mis-read. */
+    double tol = PERIODIC_TOL_DEG * o->half_turn / 180.0;
+    if (fabs(a[i]) > o->half_turn + tol)
+      return row_error(o, i, o->alpha_key, err,
+                       "%s = %.10g %s lies outside [-%g, %g] %s (one turn of the angle of "
+                       "attack)", o->alpha_key, a[i], o->unit, o->half_turn, o->half_turn, o->unit);
     if (i > 0 && !(a[i] > a[i - 1]))
       return row_error(o, i, o->alpha_key, err,
                        "%s = %.10g is not greater than the previous row's %.10g (alpha must "

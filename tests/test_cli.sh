@@ -67,6 +67,8 @@ printf '\x01\x02binary\n' | expect_error binary 2 "binary.ini:1.*control charact
 # A bad polar table: line numbers of the CSV.
 sed '5s/^-165.0/-190.0/' "$T/naca.csv" > "$T/bad_polar.csv"
 base | sed 's/^file = naca.csv/file = bad_polar.csv/' | expect_error polar_not_increasing 2 "bad_polar.csv:5"
+{ cat "$T/naca.csv"; echo "200.0,0.1,0.05"; } > "$T/over.csv"
+base | sed 's/^file = naca.csv/file = over.csv/' | expect_error polar_beyond_180 2 "over.csv:[0-9]+: .*alpha_deg = 200 deg lies outside \[-180, 180\]"
 sed '3s/,0.055$/,-0.055/' "$T/naca.csv" > "$T/neg_cd.csv"
 base | sed 's/^file = naca.csv/file = neg_cd.csv/' | expect_error polar_negative_cd 2 "neg_cd.csv:3"
 

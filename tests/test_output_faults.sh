@@ -80,6 +80,7 @@ fi
 # ---- command-line values that were silently accepted.
 expect 1 "-o ''" "needs a file name" -- "$AESIM" run "$T/below.ini" -o ''
 expect 1 "keys --bogus" "unknown argument '--bogus'" -- "$AESIM" keys --bogus
+expect 1 "a second sweep --param" "--param given twice" -- "$AESIM" sweep "$T/below.ini" --param flow.U=1:2:2 --param flow.rho=1:2:2
 expect 1 "linear --strouhal inf" "strouhal 'inf'" -- "$AESIM" linear "$T/below.ini" --speeds 1:20:5 --strouhal inf
 
 # ---- a full disk: a 64 KiB tmpfs (root only). Every command exits 4 with the reason, no
