@@ -222,7 +222,9 @@ static const key_def KEYS[] = {
     /* [run] */
     NUM("run", "t_end", t_end, NULL, "s", KF_POS, "simulated time (required)"),
     NUM("run", "output_interval", output_interval, NULL, "s", KF_POS,
-        "sampling interval of the output; default t_end/2000"),
+        "sampling interval of the output; default t_end/2000, but at most 1/40 of the period "
+        "of the fastest structural mode (a warning when an interval gives fewer than 10 "
+        "samples per period)"),
     /* [typical_section] */
     NUM("typical_section", "mu", ts_mu, NULL, "-", KF_POS,
         "mass ratio m/(pi rho b^2); writing [typical_section] replaces [structure] and "
@@ -453,6 +455,7 @@ struct ae_scenario {
   char name[256];
   char base_dir[1024];
   char *text;
+  char warning[512]; /* ae_scenario_warning: "" or what the program should print */
   entry *entries;
   size_t n_entries, cap_entries;
 };
@@ -1475,7 +1478,21 @@ static int resolve(ae_scenario *s, ae_error *err) {
   if ((rc = resolve_polar(s, err))) return rc;
   if ((rc = resolve_aero_keys(s, err)) || (rc = resolve_gust(s, err))) return rc;
   if ((rc = require(s, err, "run", "t_end", "the simulated time (s)"))) return rc;
-  if (!given(s, "run", "output_interval")) s->p.output_interval = s->p.t_end / 2000.0;
+  /* The default interval sees the motion: at least 40 samples per period of the fastest
+   * structural mode (t_end/2000 alone gave a 60 s run at 6.5 Hz five samples a cycle). */
+  double f_fast = fastest_structural_hz(&s->p);
+  if (!given(s, "run", "output_interval")) {
+    s->p.output_interval = s->p.t_end / 2000.0;
+    if (f_fast > 0) s->p.output_interval = fmin(s->p.output_interval, 1.0 / (40.0 * f_fast));
+  } else if (f_fast > 0 && s->p.output_interval * f_fast > 0.1) {
+    const entry *e = find_entry(s, "run", "output_interval");
+    snprintf(s->warning, sizeof s->warning,
+             "%.200s:%d: key 'run.output_interval': %g s gives %.3g samples per period of the "
+             "fastest structural mode (%.4g Hz): the trajectory and its plots will not show "
+             "the motion (40 or more recommended; the verdict, from CVODE's root finding, is "
+             "not affected)", e ? e->source : s->path, e ? e->line : 0, s->p.output_interval,
+             1.0 / (s->p.output_interval * f_fast), f_fast);
+  }
   if (!given(s, "solver", "max_steps")) s->p.max_steps = default_step_budget(&s->p);
   if (!given(s, "output", "path")) snprintf(s->p.output_path, sizeof s->p.output_path, "%s.h5", s->name);
   return ae_scenario_check(s, err);
@@ -1629,6 +1646,7 @@ const ae_params *ae_scenario_params(const ae_scenario *s) { return &s->p; }
 const char *ae_scenario_name(const ae_scenario *s) { return s->name; }
 const char *ae_scenario_path(const ae_scenario *s) { return s->path; }
 const char *ae_scenario_text(const ae_scenario *s) { return s->text ? s->text : ""; }
+const char *ae_scenario_warning(const ae_scenario *s) { return s->warning; }
 
 int ae_scenario_make_polar(const ae_scenario *s, ae_polar **out, ae_error *err) {
   const ae_params *p = &s->p;

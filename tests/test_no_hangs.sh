@@ -81,5 +81,17 @@ steps=$(grep -o '"steps":[0-9]*' "$T/stdout" | cut -d: -f2)
 [ $rc -eq 0 ] && [ "${steps:-0}" -gt 1000000 ] && ok "a 400 s run of $steps steps (> 10^6) completes with the default budget" \
   || bad "400 s run: exit $rc, $steps steps: $(head -c 300 "$T/stderr")"
 
+# Sampling that sees the motion (part 7 of the issue): without run.output_interval a 60 s
+# run of the 5.0 Hz pitch mode gets 1/(40 * 5.0) s = 0.005 s, 12001 samples (t_end/2000
+# alone gave 6 a period); a user's interval with fewer than 10 a period draws a warning.
+grep -v '^output_interval' "$N" > "$T/noint.ini"
+"$AESIM" run "$T/noint.ini" --set run.t_end=60 -o "$T/s.h5" --json > "$T/stdout" 2> "$T/stderr"
+samples=$(grep -o '"samples":[0-9]*' "$T/stdout" | cut -d: -f2)
+[ "$samples" = 12001 ] && ! grep -q warning "$T/stderr" && ok "default output interval: $samples samples over 60 s (40 per period of 5.0 Hz), no warning" \
+  || bad "default output interval: $samples samples: $(cat "$T/stderr")"
+"$AESIM" run "$T/noint.ini" --set run.t_end=60 --set run.output_interval=0.05 -o "$T/s.h5" > /dev/null 2> "$T/stderr"
+grep -q "warning: --set:2: key 'run.output_interval': 0.05 s gives 4 samples per period" "$T/stderr" \
+  && ok "an interval of 4 samples per period warns: $(head -c 160 "$T/stderr")" || bad "no sampling warning: $(cat "$T/stderr")"
+
 echo "$pass checks, $fail failed"
 [ $fail -eq 0 ]
