@@ -18,6 +18,7 @@ unit_tests = {
   'unsteady' : 'test_unsteady.c',
   'gust' : 'test_gust.c',
   'structure' : 'test_structure.c',
+  'cancel' : 'test_cancel.c',
 }
 # White-box: they link the static aesim_core and may include its internal headers (src/).
 internal_inc = include_directories('../src')
