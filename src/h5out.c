@@ -778,6 +778,27 @@ int ae_h5_table_append(ae_h5_table *t, const double *row, ae_error *err) {
   return t->nbuf == AE_H5_ROWS ? table_flush(t, err) : 0;
 }
 
+int ae_h5_table_close(ae_h5_table *t, ae_error *err) {
+  if (!t) return input_fail(err, "ae_h5_table_close: table is NULL");
+  ae_h5 *h = t->h;
+  int rc = 0;
+  if (t->broken)
+    rc = ae_error_set(err, AE_ERR_IO, NULL, 0, t->group,
+                      "table '%s' in '%s' lost rows in an earlier write error", t->group,
+                      h->temp_path);
+  else
+    rc = table_flush(t, err);
+  /* Unlink from the file's list, then close (a failed flush still closes: ae_h5_close
+   * reports nothing more for it, the error is returned here). */
+  for (ae_h5_table **p = &h->tables; *p; p = &(*p)->next)
+    if (*p == t) {
+      *p = t->next;
+      break;
+    }
+  int r = table_close(h, t, rc ? NULL : err);
+  return rc ? rc : r;
+}
+
 size_t ae_h5_table_rows(const ae_h5_table *t) {
   return t ? (size_t)t->nfile + t->nbuf : 0;
 }

@@ -76,7 +76,11 @@ int ae_h5_table_create(ae_h5 *h, const char *group, const ae_channel *ch, size_t
                        ae_h5_table **out, ae_error *err);
 int ae_h5_table_append(ae_h5_table *t, const double *row, ae_error *err);
 size_t ae_h5_table_rows(const ae_h5_table *t);
-/* Tables are flushed and closed by ae_h5_close. */
+/* Flush table t and close its datasets now (t is freed): a table written whole (a sweep
+ * run's trajectory) then holds no buffer, dataset or chunk cache for the rest of the file,
+ * so memory stays flat in the number of tables. Tables not closed so are flushed and
+ * closed by ae_h5_close. */
+int ae_h5_table_close(ae_h5_table *t, ae_error *err);
 
 /* Write every buffered table row and flush the file to disk (H5Fflush), so that what has
  * been appended survives a later crash of the process as far as HDF5 allows. */

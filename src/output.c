@@ -100,6 +100,12 @@ static int put_table(ae_h5 *h, const char *path, const ae_channel *ch, size_t nc
     rc = ae_h5_table_append(t, row, err);
   }
   free(row);
+  /* Written whole: close it now, so that a sweep with --trajectories does not keep every
+   * run's datasets (and their chunk caches) open until the end. */
+  if (t) {
+    int r = ae_h5_table_close(t, rc ? NULL : err);
+    if (!rc) rc = r;
+  }
   return rc;
 }
 

@@ -74,11 +74,11 @@ else bad "second signal: exit $rc, final file exists: $([ -e "$T/run2.h5" ] && e
 rm -f "$T"/.aesim-*.partial
 
 # A sweep interrupted, then resumed: the same rows as the uninterrupted sweep.
-SW=(sweep "$S/square_prism_galloping.ini" --param flow.U=1.6:3:6 --both-directions)
+SW=(sweep "$S/square_prism_galloping.ini" --param flow.U=1.6:3:30 --both-directions)
 "$AESIM" "${SW[@]}" -o "$T/full.h5" > /dev/null 2>&1 || bad "uninterrupted sweep"
 "$AESIM" "${SW[@]}" -o "$T/int.h5" > /dev/null 2> "$T/err" &
 pid=$!
-sleep 1.5 # about 0.2 s a row: some rows finish, not all 12
+sleep 2 # 0.1 to 0.3 s a row: some of the 60 rows finish, not all
 kill -TERM $pid
 wait $pid
 rc=$?
@@ -95,8 +95,8 @@ import h5py, sys, numpy as np
 i, a, b = (h5py.File(p, 'r') for p in sys.argv[1:])
 assert i.attrs['status'] == 'interrupted', i.attrs['status']
 k = len(i['sweep/completed/index'])
-assert 0 < k < 12, k   # some rows finished before the signal, not all
-print('   %d of 12 rows finished before SIGTERM' % k)
+assert 0 < k < 60, k   # some rows finished before the signal, not all
+print('   %d of 60 rows finished before SIGTERM' % k)
 assert a.attrs['status'] == 'complete' and b.attrs['status'] == 'complete'
 for c in a['sweep/rows'].attrs['channels']:
     x, y = a['sweep/rows'][c][:], b['sweep/rows'][c][:]
@@ -104,13 +104,13 @@ for c in a['sweep/rows'].attrs['channels']:
 for c in ('hysteresis_from', 'hysteresis_to'):
     assert a['sweep'].attrs[c] == b['sweep'].attrs[c], c
 assert list(a['sweep/verdicts'][:]) == list(b['sweep/verdicts'][:])
-assert len(b['sweep/completed/index']) == 12
+assert len(b['sweep/completed/index']) == 60
 EOF
 else
   echo "skip resume comparison: /usr/bin/python3 with h5py not available"
 fi
 # Resuming from the file of another sweep is refused.
-"$AESIM" sweep "$S/square_prism_galloping.ini" --param flow.U=1.6:3:7 --both-directions --resume "$T/int_copy.h5" -o "$T/other.h5" > /dev/null 2> "$T/err"
+"$AESIM" sweep "$S/square_prism_galloping.ini" --param flow.U=1.6:3:31 --both-directions --resume "$T/int_copy.h5" -o "$T/other.h5" > /dev/null 2> "$T/err"
 rc=$?
 [ $rc -eq 2 ] && grep -q "another sweep" "$T/err" && [ ! -e "$T/other.h5" ] && ok "resume of another sweep: exit 2: $(head -c 160 "$T/err")" \
   || bad "resume of another sweep: exit $rc: $(cat "$T/err")"
