@@ -11,6 +11,7 @@
 #include "aesim/model.h"
 #include "parallel.h"
 #include "clock.h"
+#include "output_stream.h"
 #include "roots.h"
 
 /* What every job reads (never writes). */
@@ -20,7 +21,12 @@ typedef struct compare_ctx {
   const ae_compare_options *o;
   double amplitude;
   ae_compare_row *rows;
+  ae_output *out;   /* the file being written (may be NULL) */
+  int io_failed;
+  ae_error io_err;
 } compare_ctx;
+
+static int cancelled(const compare_ctx *c) { return c->o->cancel && *c->o->cancel; }
 
 /* The critical mode: the least stable eigenvalue with Im λ >= 0. */
 static size_t critical_mode(const ae_linear_point *pt) {
@@ -142,12 +148,26 @@ static void run_speed(const compare_ctx *c, double speed, ae_compare_run *r, ae_
 
 static void grid_job(void *ctx, size_t i) {
   compare_ctx *c = ctx;
+  if (cancelled(c)) { /* interrupted before it started */
+    ae_compare_row *w = &c->rows[i];
+    memset(w, 0, sizeof *w);
+    w->run.speed = c->o->speeds[i];
+    w->run.U = w->run.speed * c->p->speed_unit;
+    w->run.growth_rate = w->run.growth_rate_se = w->run.frequency_hz = w->linear_growth_rate =
+        w->linear_frequency_hz = NAN;
+    w->run.status = AE_ERR_INTERRUPTED;
+    snprintf(w->run.error, sizeof w->run.error, "not run: the comparison was interrupted");
+    return;
+  }
   run_speed(c, c->o->speeds[i], &c->rows[i].run, &c->rows[i]);
 }
 
 static void grid_done(void *ctx, size_t i, size_t n_done) {
-  (void)i;
   compare_ctx *c = ctx;
+  /* Each finished grid row reaches the disk now (a comparison left overnight keeps it). */
+  if (c->out && !c->io_failed && c->rows[i].run.status != AE_ERR_INTERRUPTED &&
+      ae_output_compare_row(c->out, &c->rows[i], &c->io_err))
+    c->io_failed = 1;
   if (c->o->progress) c->o->progress(c->o->progress_user, n_done, c->o->n_speeds);
 }
 
@@ -338,14 +358,37 @@ int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
     if (!rc) snprintf(res->aero_model, sizeof res->aero_model, "%s", ae_model_aero_name(m));
     ae_model_free(m);
   }
+  if (!rc && o->output_path) rc = ae_output_compare_open(o->output_path, s, &c.out, err);
   if (!rc) rc = ae_parallel_run(o->n_speeds, o->jobs > 0 ? o->jobs : ae_parallel_cpus(), grid_job, grid_done, &c, err);
-  if (!rc && o->cancel && *o->cancel)
-    rc = ae_error_set(err, AE_ERR_INTERRUPTED, NULL, 0, NULL, "interrupted during the grid runs");
-  if (!rc) rc = nonlinear_flutter(&c, res, err);
+  if (!rc && c.io_failed) {
+    rc = c.io_err.code ? c.io_err.code : AE_ERR_IO;
+    if (err) *err = c.io_err;
+  }
+  for (size_t i = 0; !rc && i < res->n_rows; i++) {
+    if (res->rows[i].run.status == AE_ERR_INTERRUPTED) res->interrupted = 1;
+    else res->n_finished++;
+  }
+  if (!rc && cancelled(&c)) res->interrupted = 1; /* a search would start: do not */
+  if (!rc && res->interrupted)
+    snprintf(res->note, sizeof res->note, "interrupted: %zu of %zu grid runs finished, no "
+             "flutter search", res->n_finished, res->n_rows);
+  else if (!rc) rc = nonlinear_flutter(&c, res, err);
+  /* Interrupted during the search: the grid is complete, the search is not. */
+  if (rc == AE_ERR_INTERRUPTED || (!rc && !res->interrupted && cancelled(&c))) {
+    rc = AE_OK;
+    res->interrupted = 1;
+    res->nonlinear_flutter_speed = NAN;
+    snprintf(res->note, sizeof res->note, "interrupted during the flutter search after %zu "
+             "search runs", res->n_search);
+  }
   if (!rc) {
     res->relative_difference =
         (res->nonlinear_flutter_speed - res->linear_flutter_speed) / res->linear_flutter_speed;
     res->wall_seconds = ae_clock_seconds() - t0;
+  }
+  if (c.out) {
+    if (!rc) rc = ae_output_compare_finish(c.out, s, res, err);
+    else ae_output_abandon(c.out);
   }
   ae_polar_free(polar);
   if (rc) {
@@ -353,6 +396,8 @@ int ae_compare_run_all(const ae_scenario *s, const ae_compare_options *o,
     return rc;
   }
   *out = res;
+  if (res->interrupted)
+    return ae_error_set(err, AE_ERR_INTERRUPTED, NULL, 0, NULL, "%s", res->note);
   return AE_OK;
 }
 

@@ -590,9 +590,41 @@ static const char *compare_critical_type(const void *src, size_t i) {
   return ((const ae_compare_critical *)src)[i].type;
 }
 
-int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_result *r,
-                      ae_error *err) {
+int ae_output_compare_open(const char *path, const ae_scenario *s, ae_output **out,
+                           ae_error *err) {
+  *out = NULL;
+  ae_output *o = calloc(1, sizeof *o);
+  if (!o) return nomem(err, "output file");
+  /* The comparison's own attributes (flutter speeds, the model) are known only at the
+   * end: ae_output_compare_finish writes them. */
+  int rc = open_file(path, "compare", s, NULL, NULL, NULL, 0, &o->h, err);
+  if (!rc) rc = ae_h5_group(o->h, "/compare", err);
+  if (rc) {
+    ae_output_abandon(o);
+    return rc;
+  }
+  *out = o;
+  return AE_OK;
+}
+
+int ae_output_compare_row(ae_output *o, const ae_compare_row *row, ae_error *err) {
+  int rc = AE_OK;
+  if (!o->completed)
+    rc = ae_h5_table_create(o->h, "/compare/completed", COMPARE_ROW_CHANNELS,
+                            COUNT(COMPARE_ROW_CHANNELS), &o->completed, err);
+  double v[COUNT(COMPARE_ROW_CHANNELS)];
+  compare_row(row, 0, v);
+  if (!rc) rc = ae_h5_table_append(o->completed, v, err);
+  /* On disk now: a compare interrupted or killed later keeps this row. */
+  if (!rc) rc = ae_h5_flush(o->h, err);
+  return rc;
+}
+
+int ae_output_compare_finish(ae_output *o, const ae_scenario *s, const ae_compare_result *r,
+                             ae_error *err) {
   const out_attr own[] = {
+      STR("aero_model", r->aero_model),
+      STR("polar", r->polar),
       STR("speed_units", ae_params_speed_units(ae_scenario_params(s))),
       F64("speed_unit", r->speed_unit),
       STR("perturbation", r->perturbation == AE_PERTURB_MODE ? "mode" : "scenario"),
@@ -604,10 +636,8 @@ int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_r
       F64("search_tolerance", r->search_width),
       STR("note", r->note),
   };
-  ae_h5 *h = NULL;
-  int rc = open_file(path, "compare", s, r->aero_model, r->polar, own, COUNT(own), &h, err);
-  if (rc) return rc;
-  rc = ae_h5_group(h, "/compare", err);
+  ae_h5 *h = o->h;
+  int rc = put_attrs(h, "/", own, COUNT(own), err);
   if (!rc) rc = ae_h5_attr_double(h, "/compare", "wall_seconds", r->wall_seconds, err);
   if (!rc)
     rc = put_table(h, "/compare/rows", COMPARE_ROW_CHANNELS, COUNT(COMPARE_ROW_CHANNELS),
@@ -626,8 +656,15 @@ int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_r
     rc = put_strings(h, "/compare/linear_critical_types", r->n_critical, compare_critical_type,
                      r->critical, "type of each critical speed", err);
   if (rc) {
-    ae_h5_abandon(h);
+    ae_output_abandon(o);
     return rc;
+  }
+  if (r->interrupted) {
+    char what[256];
+    snprintf(what, sizeof what, "interrupted with %zu of %zu grid runs finished (the rest have "
+             "status %d); the flutter search did not run", r->n_finished, r->n_rows,
+             AE_ERR_INTERRUPTED);
+    return ae_output_close_interrupted(o, what, err);
   }
   /* Failed runs mark the file failed, with the first one as the reason. */
   size_t first = 0, k = failed_runs(r->n_rows, compare_status, r->rows, &first);
@@ -635,7 +672,14 @@ int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_r
   if (k)
     snprintf(why, sizeof why, "%zu of %zu runs failed; the first (speed %.10g): %s", k,
              r->n_rows, r->rows[first].run.speed, r->rows[first].run.error);
-  return close_file(h, k ? why : NULL, err);
+  return ae_output_close(o, k ? why : NULL, err);
+}
+
+int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_result *r,
+                      ae_error *err) {
+  ae_output *o = NULL;
+  int rc = ae_output_compare_open(path, s, &o, err);
+  return rc ? rc : ae_output_compare_finish(o, s, r, err);
 }
 
 /* ---------------------------------------------------------------- kind = sweep */

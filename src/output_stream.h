@@ -13,6 +13,7 @@
 #include <stddef.h>
 
 #include "aesim/error.h"
+#include "aesim/compare.h"
 #include "aesim/events.h"
 #include "aesim/model.h"
 #include "aesim/run.h"
@@ -62,5 +63,16 @@ int ae_output_sweep_resume(const char *path, const ae_scenario *s, const ae_swee
  * r->interrupted, failed if a run failed).
  * On a write error the partial file is removed. o is freed in all cases. */
 int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err);
+
+/* kind = compare, written while the comparison runs (ae_compare_run_all with an output
+ * path): open (the root attributes of the scenario), one /compare/completed row per grid
+ * run as it finishes (flushed to disk), then finish: the comparison's attributes and
+ * tables, and close (interrupted if r->interrupted, failed if a run failed). finish frees
+ * o in all cases. ae_output_compare (output.h) is open + finish. */
+int ae_output_compare_open(const char *path, const ae_scenario *s, ae_output **out,
+                           ae_error *err);
+int ae_output_compare_row(ae_output *o, const ae_compare_row *row, ae_error *err);
+int ae_output_compare_finish(ae_output *o, const ae_scenario *s, const ae_compare_result *r,
+                             ae_error *err);
 
 #endif

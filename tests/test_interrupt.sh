@@ -114,6 +114,35 @@ fi
 rc=$?
 [ $rc -eq 2 ] && grep -q "another sweep" "$T/err" && [ ! -e "$T/other.h5" ] && ok "resume of another sweep: exit 2: $(head -c 160 "$T/err")" \
   || bad "resume of another sweep: exit $rc: $(cat "$T/err")"
+# A compare interrupted: the grid rows finished so far are in its file, marked interrupted,
+# each the same as in the uninterrupted comparison.
+CMP=(compare "$S/naca0012_below_flutter.ini" --speeds 10:13:40 --jobs 1 --set solver.rtol=1e-13 --set run.t_end=200 --set events.stop=never)
+"$AESIM" "${CMP[@]}" -o "$T/cfull.h5" > /dev/null 2>&1 || bad "uninterrupted compare"
+"$AESIM" "${CMP[@]}" -o "$T/cint.h5" > /dev/null 2> "$T/err" &
+pid=$!
+sleep 1.5
+kill -TERM $pid
+wait $pid
+rc=$?
+[ $rc -eq 143 ] && grep -q "status = interrupted" "$T/err" && ok "compare SIGTERM: exit 143: $(head -c 160 "$T/err")" \
+  || bad "compare SIGTERM: exit $rc: $(cat "$T/err")"
+if [ $have_h5py -eq 1 ]; then
+  $PY - "$T/cint.h5" "$T/cfull.h5" <<'EOF' && ok "interrupted compare: its finished rows (/compare/completed) = the uninterrupted rows" || bad "interrupted compare file"
+import h5py, sys, numpy as np
+i, a = (h5py.File(p, 'r') for p in sys.argv[1:])
+assert i.attrs['status'] == 'interrupted' and 'grid runs finished' in i.attrs['interruption']
+c = i['compare/completed']
+k = len(c['speed'])
+assert 0 < k < 40, k
+full = {s: j for j, s in enumerate(a['compare/rows/speed'][:])}
+for j in range(k):
+    r = full[c['speed'][j]]
+    for ch in ('growth_rate', 'frequency_hz', 'verdict', 'linear_growth_rate'):
+        assert np.array_equal(c[ch][j], a['compare/rows'][ch][r], equal_nan=True), (ch, j)
+print('   %d of 40 grid rows finished before SIGTERM' % k)
+EOF
+fi
+
 mkfifo "$T/fifo"
 timeout 5 "$AESIM" "${SW[@]}" --resume "$T/fifo" -o "$T/other.h5" > /dev/null 2> "$T/err"
 rc=$?

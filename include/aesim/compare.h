@@ -46,9 +46,14 @@ typedef struct ae_compare_options {
   /* Progress (may be NULL): called on the calling thread. */
   void (*progress)(void *user, size_t done, size_t total);
   void *progress_user;
-  /* Cancellation (may be NULL): once *cancel is non-zero the runs stop at their next step
-   * and ae_compare_run_all returns AE_ERR_INTERRUPTED (no result). */
+  /* Cancellation (may be NULL): once *cancel is non-zero no further run starts, the runs
+   * going stop at their next step, and ae_compare_run_all returns AE_ERR_INTERRUPTED with
+   * *out set (the grid rows finished; no flutter search) and, with output_path, the file
+   * written as status = "interrupted". */
   const volatile sig_atomic_t *cancel;
+  /* The kind = compare file (may be NULL: none; the caller may then use ae_output_compare).
+   * Written while the comparison runs: each grid row as it finishes (/compare/completed). */
+  const char *output_path;
 } ae_compare_options;
 
 typedef struct ae_compare_run {
@@ -94,6 +99,8 @@ typedef struct ae_compare_result {
   double amplitude;
   char aero_model[64], polar[256];
   double wall_seconds;
+  int interrupted;                /* stopped by *cancel: unfinished rows AE_ERR_INTERRUPTED */
+  size_t n_finished;              /* grid rows with a result */
 } ae_compare_result;
 
 /* Run the comparison. Errors before any run (bad speeds, polar, model) are AE_ERR_INPUT

@@ -37,8 +37,12 @@ static const char COMPARE_USAGE[] =
     "                        (default 1e-7: linear for many cycles of growth)\n"
     "  --search-tol T        relative bracket width ending the search (default 1e-5)\n"
     "\n"
+    "Each grid row is written to the file as it finishes; SIGINT, SIGTERM or SIGHUP stop\n"
+    "the runs at their next step and keep the finished rows (status = interrupted).\n"
+    "\n"
     "exit codes: 0 ok, 1 usage, 2 bad input (nothing written), 3 a run failed (file\n"
-    "written with status = failed), 4 I/O failure, 5 internal error\n";
+    "written with status = failed), 4 I/O failure, 5 internal error, 128+N interrupted by\n"
+    "signal N (file written with status = interrupted)\n";
 
 typedef struct compare_args {
   cli_common c;
@@ -194,19 +198,19 @@ int cli_compare(int argc, char **argv) {
     ae_compare_options o = {.speeds = speeds, .n_speeds = (size_t)a.n, .jobs = a.c.jobs,
                             .perturbation = a.perturbation, .amplitude = a.amplitude,
                             .search_tol = a.search_tol, .progress = cli_progress_update,
-                            .progress_user = &prog, .cancel = cli_cancel_flag()};
+                            .progress_user = &prog, .cancel = cli_cancel_flag(),
+                            .output_path = out};
     status = ae_compare_run_all(s, &o, &r, &err);
     cli_progress_end(&prog);
-  }
-  if (!status) {
-    status = ae_output_compare(out, s, r, &err);
-    if (!status) written = out;
+    if (!status || status == AE_ERR_INTERRUPTED) written = out;
   }
   /* A failed nonlinear run is exit 3, with the file written and marked failed. */
   int failed = 0;
-  for (size_t i = 0; r && i < r->n_rows; i++) failed |= r->rows[i].run.status != 0;
+  for (size_t i = 0; r && i < r->n_rows; i++)
+    failed |= r->rows[i].run.status != 0 && r->rows[i].run.status != AE_ERR_INTERRUPTED;
   if (status == AE_ERR_INTERRUPTED)
-    fprintf(stderr, "aesim compare: %s: %s; nothing written\n", cli_signal_name(), err.msg);
+    fprintf(stderr, "aesim compare: %s: %s; the finished rows are in %s (status = interrupted)\n",
+            cli_signal_name(), err.msg, out);
   else if (status) cli_report("compare", &err);
   if (a.c.json) print_json(s, a.c.scenario, r, status ? status : (failed ? AE_ERR_SOLVER : 0), &err, written);
   else if (r) {

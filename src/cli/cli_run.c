@@ -30,8 +30,12 @@ static const char RUN_USAGE[] =
     "  --json              print a JSON summary on stdout\n"
     "  -h, --help          this help\n"
     "\n"
+    "SIGINT, SIGTERM or SIGHUP end the run at its next step: the file holds the trajectory\n"
+    "up to there (status = interrupted); a second signal kills at once.\n"
+    "\n"
     "exit codes: 0 ok, 1 usage, 2 bad input (nothing written), 3 solver failure (file\n"
-    "written with status = failed), 4 I/O failure, 5 internal error\n";
+    "written with status = failed), 4 I/O failure, 5 internal error, 128+N interrupted by\n"
+    "signal N (file written with status = interrupted)\n";
 
 static const cli_spec RUN_SPEC = {.cmd = "run", .usage = RUN_USAGE};
 
