@@ -333,19 +333,23 @@ static hid_t create_exclusive(ae_h5 *h, const char *dir, int *saved_errno) {
     }
     tag[10] = '\0';
     snprintf(h->temp_path, h->temp_size, "%s/.aesim-%s.partial", dir, tag);
+    struct stat st;
+    /* A name already taken is skipped without HDF5 touching it (HDF5's EXCL create first
+     * tries to open an existing file, which a FIFO would block). */
+    if (lstat(h->temp_path, &st) == 0) continue;
     errno = 0;
     f = H5Fcreate(h->temp_path, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
     *saved_errno = errno;
     if (f >= 0) break;
-    if (*saved_errno != EEXIST) {
-      /* The exclusive open may have succeeded and the first write failed (a full disk):
-       * then the name is ours (anyone else's file would have made the open fail with
-       * EEXIST) and must not be left behind. */
-      struct stat st;
-      if (lstat(h->temp_path, &st) == 0 && S_ISREG(st.st_mode)) unlink(h->temp_path);
-      break;
+    if (*saved_errno == EEXIST) { /* taken in between: another name */
+      H5Eclear2(H5E_DEFAULT);
+      continue;
     }
-    H5Eclear2(H5E_DEFAULT);
+    /* The exclusive open may have succeeded and the first write failed (a full disk): the
+     * name was free just before and O_EXCL created it, so it is ours and must not be left
+     * behind. */
+    if (lstat(h->temp_path, &st) == 0 && S_ISREG(st.st_mode)) unlink(h->temp_path);
+    break;
   }
   H5Pclose(fapl);
   return f;
