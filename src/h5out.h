@@ -2,9 +2,10 @@
  * layout of each kind of file is the output module's (output.c); this layer provides the
  * file protocol, groups, attributes, fixed datasets and streamed tables it is made of.
  *
- * A file is written under a temporary name (FINAL.partial) and renamed to FINAL only by
- * ae_h5_close(..., AE_H5_COMPLETE); an interrupted run therefore never leaves a file at
- * FINAL that looks complete. ae_h5_close(..., AE_H5_FAILED, msg) still renames it, but with
+ * A file is written under a temporary name in FINAL's directory, `.aesim-XXXXXXXXXX.partial`
+ * (unpredictable, created exclusively: never an existing file or a planted link), and
+ * renamed to FINAL only by ae_h5_close; a killed run therefore never leaves a file at FINAL
+ * that looks complete. FINAL itself must be absent or a regular file (ae_h5_check_target). ae_h5_close(..., AE_H5_FAILED, msg) still renames it, but with
  * the root attribute status = "failed" and failure = msg, so a reader can always tell.
  * ae_h5_abandon() removes the temporary file (used when nothing should be written).
  *
@@ -22,13 +23,28 @@
 #include "aesim/channel.h"
 #include "aesim/error.h"
 
-typedef enum ae_h5_status { AE_H5_COMPLETE = 0, AE_H5_FAILED = 1 } ae_h5_status;
+/* The root attribute status a closed file carries: complete; failed (attribute failure =
+ * the reason); interrupted (a signal stopped the work: attribute interruption = what was
+ * reached; the data up to there are complete and readable). */
+typedef enum ae_h5_status {
+  AE_H5_COMPLETE = 0,
+  AE_H5_FAILED = 1,
+  AE_H5_INTERRUPTED = 2
+} ae_h5_status;
 
 typedef struct ae_h5 ae_h5;
 typedef struct ae_h5_table ae_h5_table;
 
-/* Create FINAL.partial (truncating it), with the root attributes every aesim file has
- * from its first byte: schema_version, status = "incomplete", program and version. */
+/* Refuse an output path that cannot be written safely: AE_ERR_IO when FINAL exists and is
+ * not a regular file (a directory, FIFO, device, socket or symbolic link: replacing it
+ * would destroy it, e.g. -o /dev/null as root), AE_ERR_INPUT when it is one of the n_inputs
+ * files (same device and inode: the scenario, its polar or gust file). */
+int ae_h5_check_target(const char *final_path, const char *const *inputs, size_t n_inputs,
+                       ae_error *err);
+
+/* Check FINAL (ae_h5_check_target, no inputs), then create the temporary file, with the
+ * root attributes every aesim file has from its first byte: schema_version, status =
+ * "incomplete", program and version. */
 int ae_h5_create(const char *final_path, ae_h5 **out, ae_error *err);
 
 /* Create a group (and missing parents), e.g. "/linear/modes". */
@@ -60,16 +76,37 @@ int ae_h5_table_create(ae_h5 *h, const char *group, const ae_channel *ch, size_t
                        ae_h5_table **out, ae_error *err);
 int ae_h5_table_append(ae_h5_table *t, const double *row, ae_error *err);
 size_t ae_h5_table_rows(const ae_h5_table *t);
-/* Tables are flushed and closed by ae_h5_close. */
+/* Flush table t and close its datasets now (t is freed): a table written whole (a sweep
+ * run's trajectory) then holds no buffer, dataset or chunk cache for the rest of the file,
+ * so memory stays flat in the number of tables. Tables not closed so are flushed and
+ * closed by ae_h5_close. */
+int ae_h5_table_close(ae_h5_table *t, ae_error *err);
 
-/* Flush and close everything; set status; rename to the final path. msg may be NULL.
+/* Write every buffered table row and flush the file to disk (H5Fflush), so that what has
+ * been appended survives a later crash of the process as far as HDF5 allows. */
+int ae_h5_flush(ae_h5 *h, ae_error *err);
+
+/* Flush and close everything; set status (msg: the failure or interruption, may be NULL);
+ * rename to the final path.
  * Returns the first error met. h is freed in all cases. */
 int ae_h5_close(ae_h5 *h, ae_h5_status status, const char *msg, ae_error *err);
 
 /* Close and delete the temporary file; FINAL is untouched. h is freed. */
 void ae_h5_abandon(ae_h5 *h);
 
-/* The temporary path in use (FINAL.partial). */
+/* The temporary path in use (DIR/.aesim-XXXXXXXXXX.partial). */
 const char *ae_h5_temp_path(const ae_h5 *h);
+
+/* Reading a file back (sweep --resume): open read-only (a regular file only), scalar
+ * attributes, and a 1-D float64 dataset (malloc'ed, free() it). Errors are AE_ERR_IO
+ * naming the file and object; AE_ERR_INPUT when path is not a regular file. */
+typedef struct ae_h5_in ae_h5_in;
+int ae_h5_open_read(const char *path, ae_h5_in **out, ae_error *err);
+int ae_h5_read_attr_string(ae_h5_in *in, const char *obj, const char *name, char *buf,
+                           size_t size, ae_error *err);
+int ae_h5_read_attr_double(ae_h5_in *in, const char *obj, const char *name, double *v,
+                           ae_error *err);
+int ae_h5_read_column(ae_h5_in *in, const char *path, double **data, size_t *n, ae_error *err);
+void ae_h5_close_read(ae_h5_in *in);
 
 #endif

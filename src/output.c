@@ -3,7 +3,7 @@
  * Each kind of file (run, linear, compare, sweep) is described here and nowhere else: its
  * root attributes, its groups, and its tables and datasets as declared channels (ae_channel:
  * name, units, description) with a function that gives row i of them. A handful of generic
- * writers turn those declarations into HDF5 through h5out (which owns the FINAL.partial /
+ * writers turn those declarations into HDF5 through h5out (which owns the temporary file /
  * status / rename protocol); the kinds differ only in what they declare.
  *
  * run and sweep files are written while their runs go (output_stream.h: a run's trajectory
@@ -29,6 +29,7 @@
 struct ae_output {
   ae_h5 *h;
   ae_h5_table *trajectory; /* kind = run: the table rows are appended to */
+  ae_h5_table *completed;  /* kind = sweep: finished rows, as they finish */
 };
 
 static int nomem(ae_error *err, const char *what) {
@@ -100,6 +101,12 @@ static int put_table(ae_h5 *h, const char *path, const ae_channel *ch, size_t nc
     rc = ae_h5_table_append(t, row, err);
   }
   free(row);
+  /* Written whole: close it now, so that a sweep with --trajectories does not keep every
+   * run's datasets (and their chunk caches) open until the end. */
+  if (t) {
+    int r = ae_h5_table_close(t, rc ? NULL : err);
+    if (!rc) rc = r;
+  }
   return rc;
 }
 
@@ -157,16 +164,25 @@ static int put_strings(ae_h5 *h, const char *path, size_t n, out_str_fn str_of, 
   return rc;
 }
 
-/* Create FINAL.partial with every root attribute: the file layer's schema_version, status,
+/* Check the path (ae_output_check_path), create the temporary file with every root attribute: the file layer's schema_version, status,
  * program and version (ae_h5_create), then what the file is and where it came from (kind,
  * the scenario; aero_model and polar unless NULL), then the kind's own attributes. The one
  * place a root attribute is written, so all kinds say the same things the same way. */
+int ae_output_check_path(const char *path, const ae_scenario *s, ae_error *err) {
+  const ae_params *p = ae_scenario_params(s);
+  const char *inputs[3] = {ae_scenario_path(s), NULL, NULL};
+  if (p->polar_model == AE_POLAR_TABLE) inputs[1] = p->polar_file;
+  if (p->gust_type == AE_GUST_FILE) inputs[2] = p->gust_file;
+  return ae_h5_check_target(path, inputs, COUNT(inputs), err);
+}
+
 static int open_file(const char *path, const char *kind, const ae_scenario *s,
                      const char *aero_model, const char *polar, const out_attr *own, size_t n_own,
                      ae_h5 **out, ae_error *err) {
   *out = NULL;
   ae_h5 *h = NULL;
-  int rc = ae_h5_create(path, &h, err);
+  int rc = ae_output_check_path(path, s, err);
+  if (!rc) rc = ae_h5_create(path, &h, err);
   if (rc) return rc;
   const out_attr common[] = {
       STR("kind", kind),
@@ -459,6 +475,12 @@ int ae_output_close(ae_output *o, const char *failure, ae_error *err) {
   return rc;
 }
 
+int ae_output_close_interrupted(ae_output *o, const char *what, ae_error *err) {
+  int rc = ae_h5_close(o->h, AE_H5_INTERRUPTED, what, err);
+  free(o);
+  return rc;
+}
+
 void ae_output_abandon(ae_output *o) {
   if (!o) return;
   if (o->h) ae_h5_abandon(o->h);
@@ -669,9 +691,41 @@ static const char *compare_critical_type(const void *src, size_t i) {
   return ((const ae_compare_critical *)src)[i].type;
 }
 
-int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_result *r,
-                      ae_error *err) {
+int ae_output_compare_open(const char *path, const ae_scenario *s, ae_output **out,
+                           ae_error *err) {
+  *out = NULL;
+  ae_output *o = calloc(1, sizeof *o);
+  if (!o) return nomem(err, "output file");
+  /* The comparison's own attributes (flutter speeds, the model) are known only at the
+   * end: ae_output_compare_finish writes them. */
+  int rc = open_file(path, "compare", s, NULL, NULL, NULL, 0, &o->h, err);
+  if (!rc) rc = ae_h5_group(o->h, "/compare", err);
+  if (rc) {
+    ae_output_abandon(o);
+    return rc;
+  }
+  *out = o;
+  return AE_OK;
+}
+
+int ae_output_compare_row(ae_output *o, const ae_compare_row *row, ae_error *err) {
+  int rc = AE_OK;
+  if (!o->completed)
+    rc = ae_h5_table_create(o->h, "/compare/completed", COMPARE_ROW_CHANNELS,
+                            COUNT(COMPARE_ROW_CHANNELS), &o->completed, err);
+  double v[COUNT(COMPARE_ROW_CHANNELS)];
+  compare_row(row, 0, v);
+  if (!rc) rc = ae_h5_table_append(o->completed, v, err);
+  /* On disk now: a compare interrupted or killed later keeps this row. */
+  if (!rc) rc = ae_h5_flush(o->h, err);
+  return rc;
+}
+
+int ae_output_compare_finish(ae_output *o, const ae_scenario *s, const ae_compare_result *r,
+                             ae_error *err) {
   const out_attr own[] = {
+      STR("aero_model", r->aero_model),
+      STR("polar", r->polar),
       STR("speed_units", ae_params_speed_units(ae_scenario_params(s))),
       F64("speed_unit", r->speed_unit),
       STR("perturbation", r->perturbation == AE_PERTURB_MODE ? "mode" : "scenario"),
@@ -683,10 +737,8 @@ int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_r
       F64("search_tolerance", r->search_width),
       STR("note", r->note),
   };
-  ae_h5 *h = NULL;
-  int rc = open_file(path, "compare", s, r->aero_model, r->polar, own, COUNT(own), &h, err);
-  if (rc) return rc;
-  rc = ae_h5_group(h, "/compare", err);
+  ae_h5 *h = o->h;
+  int rc = put_attrs(h, "/", own, COUNT(own), err);
   if (!rc) rc = ae_h5_attr_double(h, "/compare", "wall_seconds", r->wall_seconds, err);
   if (!rc)
     rc = put_table(h, "/compare/rows", COMPARE_ROW_CHANNELS, COUNT(COMPARE_ROW_CHANNELS),
@@ -705,8 +757,15 @@ int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_r
     rc = put_strings(h, "/compare/linear_critical_types", r->n_critical, compare_critical_type,
                      r->critical, "type of each critical speed", err);
   if (rc) {
-    ae_h5_abandon(h);
+    ae_output_abandon(o);
     return rc;
+  }
+  if (r->interrupted) {
+    char what[256];
+    snprintf(what, sizeof what, "interrupted with %zu of %zu grid runs finished (the rest have "
+             "status %d); the flutter search did not run", r->n_finished, r->n_rows,
+             AE_ERR_INTERRUPTED);
+    return ae_output_close_interrupted(o, what, err);
   }
   /* Failed runs mark the file failed, with the first one as the reason. */
   size_t first = 0, k = failed_runs(r->n_rows, compare_status, r->rows, &first);
@@ -714,7 +773,14 @@ int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_r
   if (k)
     snprintf(why, sizeof why, "%zu of %zu runs failed; the first (speed %.10g): %s", k,
              r->n_rows, r->rows[first].run.speed, r->rows[first].run.error);
-  return close_file(h, k ? why : NULL, err);
+  return ae_output_close(o, k ? why : NULL, err);
+}
+
+int ae_output_compare(const char *path, const ae_scenario *s, const ae_compare_result *r,
+                      ae_error *err) {
+  ae_output *o = NULL;
+  int rc = ae_output_compare_open(path, s, &o, err);
+  return rc ? rc : ae_output_compare_finish(o, s, r, err);
 }
 
 /* ---------------------------------------------------------------- kind = sweep */
@@ -801,13 +867,166 @@ static const ae_channel SWEEP_ROW_CHANNELS[] = {
     {"scruton_x", "-", "heave Scruton number 2 m delta_s/(rho D^2), D = geometry.area"},
 };
 
-static void sweep_row(const void *src, size_t i, double *row) {
-  const ae_sweep_row *w = (const ae_sweep_row *)src + i;
+static void sweep_row_values(const ae_sweep_row *w, size_t i, double *row) {
   PUT_ROW(row, COUNT(SWEEP_ROW_CHANNELS), (double)i, w->value, w->direction, w->verdict, w->settled,
                w->amplitude_x, w->amplitude_theta, w->mean_x, w->mean_theta, w->amplitude_y,
                w->mean_y, w->frequency_hz,
                w->growth_rate, w->growth_rate_se, w->t_reached, (double)w->steps, w->status,
                w->shedding_hz, w->structure_hz, w->scruton_x);
+}
+
+static void sweep_row(const void *src, size_t i, double *row) {
+  sweep_row_values((const ae_sweep_row *)src + i, i, row);
+}
+
+/* /sweep/completed: the rows channels, then final_<state> for each state of the model. */
+static ae_channel *completed_channels(const ae_model *m, size_t *nch, char (**names)[48]) {
+  size_t n = ae_model_nstates(m), k = COUNT(SWEEP_ROW_CHANNELS);
+  ae_channel *ch = calloc(k + n, sizeof *ch);
+  char (*nm)[48] = calloc(n + 1, sizeof *nm);
+  if (!ch || !nm) {
+    free(ch);
+    free(nm);
+    return NULL;
+  }
+  memcpy(ch, SWEEP_ROW_CHANNELS, sizeof SWEEP_ROW_CHANNELS);
+  for (size_t i = 0; i < n; i++) {
+    snprintf(nm[i], sizeof nm[i], "final_%s", ae_model_state_name(m, i));
+    ch[k + i] = (ae_channel){nm[i], ae_model_state_units(m, i),
+                             "the run's final state (where a continuation starts from)"};
+  }
+  *nch = k + n;
+  *names = nm;
+  return ch;
+}
+
+int ae_output_sweep_row(ae_output *o, size_t i, const ae_sweep_row *w, const ae_model *m,
+                        const double *y_final, ae_error *err) {
+  size_t nch = 0, k = COUNT(SWEEP_ROW_CHANNELS), n = ae_model_nstates(m);
+  int rc = AE_OK;
+  if (!o->completed) {
+    char (*names)[48] = NULL;
+    ae_channel *ch = completed_channels(m, &nch, &names);
+    if (!ch) return nomem(err, "/sweep/completed");
+    rc = ae_h5_table_create(o->h, "/sweep/completed", ch, nch, &o->completed, err);
+    free(ch);
+    free(names);
+    if (rc) return rc;
+  }
+  double row[COUNT(SWEEP_ROW_CHANNELS) + AE_MAX_STATES];
+  sweep_row_values(w, i, row);
+  for (size_t j = 0; j < n && j < AE_MAX_STATES; j++) row[k + j] = y_final[j];
+  rc = ae_h5_table_append(o->completed, row, err);
+  /* On disk now: a sweep killed later keeps this row (docs/output.md). */
+  if (!rc) rc = ae_h5_flush(o->h, err);
+  return rc;
+}
+
+/* A root attribute of the earlier file must equal this sweep's: else resuming would mix
+ * two different sweeps. */
+static int same_attr_double(ae_h5_in *in, const char *path, const char *name, double want,
+                            ae_error *err) {
+  double v = NAN;
+  int rc = ae_h5_read_attr_double(in, "/", name, &v, err);
+  if (rc) return rc;
+  if (v != want)
+    return ae_error_set(err, AE_ERR_INPUT, path, 0, "--resume",
+                        "the file is of another sweep: its %s is %.17g, this sweep's %.17g",
+                        name, v, want);
+  return AE_OK;
+}
+
+int ae_output_sweep_resume(const char *path, const ae_scenario *s, const ae_sweep_result *r,
+                           const ae_model *m, ae_sweep_row *rows, double *y_final, size_t stride,
+                           unsigned char *done, size_t *n_done, ae_error *err) {
+  *n_done = 0;
+  ae_h5_in *in = NULL;
+  int rc = ae_h5_open_read(path, &in, err);
+  if (rc) return rc;
+  char buf[64];
+  char *text = malloc(strlen(ae_scenario_text(s)) + 2);
+  size_t size = strlen(ae_scenario_text(s)) + 2;
+  if (!text) rc = nomem(err, "--resume");
+  if (!rc) rc = ae_h5_read_attr_string(in, "/", "kind", buf, sizeof buf, err);
+  if (!rc && strcmp(buf, "sweep"))
+    rc = ae_error_set(err, AE_ERR_INPUT, path, 0, "--resume", "a kind = %s file, not a sweep", buf);
+  if (!rc) rc = ae_h5_read_attr_string(in, "/", "param", buf, sizeof buf, err);
+  if (!rc && strcmp(buf, r->param))
+    rc = ae_error_set(err, AE_ERR_INPUT, path, 0, "--resume",
+                      "the file is a sweep of %s, not of %s", buf, r->param);
+  if (!rc) rc = same_attr_double(in, path, "values_from", r->from, err);
+  if (!rc) rc = same_attr_double(in, path, "values_to", r->to, err);
+  if (!rc) rc = same_attr_double(in, path, "values_count", (double)r->n, err);
+  if (!rc) rc = same_attr_double(in, path, "continuation", r->continuation, err);
+  if (!rc) rc = same_attr_double(in, path, "both_directions", r->both_directions, err);
+  /* The scenario text with its --set lines: the same inputs give the same rows. */
+  if (!rc) rc = ae_h5_read_attr_string(in, "/", "scenario", text, size, err);
+  if (!rc && strcmp(text, ae_scenario_text(s)))
+    rc = ae_error_set(err, AE_ERR_INPUT, path, 0, "--resume",
+                      "the file was made from another scenario text or other --set values; "
+                      "resume with the same scenario and options");
+  size_t k = COUNT(SWEEP_ROW_CHANNELS), n = ae_model_nstates(m), nch = 0, len = 0;
+  char (*names)[48] = NULL;
+  ae_channel *ch = rc ? NULL : completed_channels(m, &nch, &names);
+  if (!rc && !ch) rc = nomem(err, "--resume");
+  double **col = rc ? NULL : calloc(nch, sizeof *col);
+  if (!rc && !col) rc = nomem(err, "--resume");
+  int have = 1;
+  for (size_t c = 0; !rc && c < nch; c++) {
+    char p[128];
+    snprintf(p, sizeof p, "/sweep/completed/%s", ch[c].name);
+    size_t nc = 0;
+    /* A file interrupted before its first row finished has no table: nothing to skip. */
+    if (c == 0) {
+      ae_error tmp;
+      if (ae_h5_read_column(in, p, &col[c], &nc, &tmp)) {
+        have = 0;
+        break;
+      }
+    } else {
+      rc = ae_h5_read_column(in, p, &col[c], &nc, err);
+    }
+    if (!rc && c > 0 && nc != len)
+      rc = ae_error_set(err, AE_ERR_IO, path, 0, p, "column lengths differ");
+    len = nc;
+  }
+  for (size_t j = 0; !rc && have && j < len; j++) {
+    double idx = col[0][j];
+    if (!(idx >= 0 && idx < (double)r->n_rows) || idx != floor(idx)) continue;
+    size_t i = (size_t)idx;
+    ae_sweep_row *w = &rows[i];
+    /* Only finished, successful rows are kept; a failed one is run again (and fails the
+     * same way), so that its message is in the new file too. */
+    if (col[16][j] != 0 || col[1][j] != w->value || col[2][j] != w->direction) continue;
+    w->verdict = (ae_verdict)col[3][j];
+    w->settled = (int)col[4][j];
+    w->amplitude_x = col[5][j];
+    w->amplitude_theta = col[6][j];
+    w->mean_x = col[7][j];
+    w->mean_theta = col[8][j];
+    w->amplitude_y = col[9][j];
+    w->mean_y = col[10][j];
+    w->frequency_hz = col[11][j];
+    w->growth_rate = col[12][j];
+    w->growth_rate_se = col[13][j];
+    w->t_reached = col[14][j];
+    w->steps = (long)col[15][j];
+    w->shedding_hz = col[17][j];
+    w->structure_hz = col[18][j];
+    w->scruton_x = col[19][j];
+    w->status = 0;
+    for (size_t q = 0; q < n; q++) y_final[i * stride + q] = col[k + q][j];
+    if (!done[i]) (*n_done)++;
+    done[i] = 1;
+  }
+  _Static_assert(COUNT(SWEEP_ROW_CHANNELS) == 20, "the resume reader's column numbers");
+  for (size_t c = 0; col && c < nch; c++) free(col[c]);
+  free(col);
+  free(ch);
+  free(names);
+  free(text);
+  ae_h5_close_read(in);
+  return rc;
 }
 
 static const char *sweep_verdict(const void *src, size_t i) {
@@ -838,6 +1057,13 @@ int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err)
   if (rc) {
     ae_output_abandon(o);
     return rc;
+  }
+  if (r->interrupted) {
+    char what[256];
+    snprintf(what, sizeof what, "interrupted with %zu of %zu rows finished (the rest have "
+             "status %d); continue with aesim sweep ... --resume THIS_FILE", r->n_finished,
+             r->n_rows, AE_ERR_INTERRUPTED);
+    return ae_output_close_interrupted(o, what, err);
   }
   /* Failed runs mark the file failed, with the first one as the reason. */
   size_t first = 0, k = failed_runs(r->n_rows, sweep_status, r->rows, &first);

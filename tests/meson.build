@@ -23,6 +23,7 @@ unit_tests = {
   'dynamic_stall' : 'test_dynamic_stall.c',
   'viv' : 'test_viv.c',
   'stats' : 'test_stats.c',
+  'cancel' : 'test_cancel.c',
 }
 # White-box: they link the static aesim_core and may include its internal headers (src/).
 internal_inc = include_directories('../src')
@@ -42,6 +43,15 @@ test('scenarios', bash, args : [files('test_scenarios.sh'), aesim_exe, meson.pro
   env : test_env, timeout : 300)
 test('cli', bash, args : [files('test_cli.sh'), aesim_exe, meson.project_source_root()],
   env : test_env, timeout : 120)
+test('output_faults', bash, args : [files('test_output_faults.sh'), aesim_exe,
+  meson.project_source_root()], env : test_env, timeout : 120)
+test('interrupt', bash, args : [files('test_interrupt.sh'), aesim_exe,
+  meson.project_source_root()], env : test_env, timeout : 120)
+test('no_hangs', bash, args : [files('test_no_hangs.sh'), aesim_exe,
+  meson.project_source_root()], env : test_env, timeout : 120)
+# Every key of every shipped scenario mutated: each refusal names file, line and key.
+test('messages', bash, args : [files('test_messages.sh'), aesim_exe,
+  meson.project_source_root()], env : test_env, timeout : 600)
 test('cli_events', bash, args : [files('test_cli_events.sh'), aesim_exe,
   meson.project_source_root()], env : test_env, timeout : 120)
 

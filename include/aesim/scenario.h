@@ -138,6 +138,7 @@ typedef struct ae_params {
   ae_method method;
   double rtol, atol, max_step;
   long max_steps;
+  double max_wall_seconds; /* wall-clock guard of one run, s (0: none) */
   /* [run] */
   double t_end, output_interval;
   /* [output] */
@@ -222,7 +223,13 @@ typedef struct ae_key_doc {
   const char *default_value; /* NULL: required (or see meaning) */
   const char *meaning;
   const char *model; /* the aerodynamic model whose own key this is (section aero), or NULL */
+  char range[64];    /* numeric keys: the physical range values are checked against, as
+                        "[lo, hi]" ("(" / ")" for an excluded bound), in the key's units */
 } ae_key_doc;
+/* A warning about a scenario that is valid but probably not what was meant (an output
+ * interval giving fewer than 10 samples per period of the fastest structural mode), with
+ * file, line and key; "" when none. The library prints nothing: the program does. */
+AE_API const char *ae_scenario_warning(const ae_scenario *s);
 AE_API size_t ae_scenario_key_count(void);
 /* The aerodynamic models [aero] model can name: name and one-line summary of model i <
  * ae_scenario_aero_model_count() (AE_ERR_RANGE otherwise). */

@@ -19,6 +19,7 @@ int cli_exit_code(int status) {
   case AE_ERR_NUMERIC:
   case AE_ERR_NOT_FOUND: return EXIT_SOLVER;
   case AE_ERR_IO: return EXIT_IO;
+  case AE_ERR_INTERRUPTED: return EXIT_SIGNAL + (cli_signal_received() ? cli_signal_received() : 2);
   default: return EXIT_INTERNAL;
   }
 }
@@ -29,7 +30,8 @@ const char *cli_status_word(int status) {
   case EXIT_INPUT: return "bad_input";
   case EXIT_SOLVER: return "solver_failure";
   case EXIT_IO: return "io_failure";
-  default: return "internal_error";
+  case EXIT_INTERNAL: return "internal_error";
+  default: return "interrupted";
   }
 }
 
@@ -99,6 +101,8 @@ static int common_option(const cli_spec *spec, cli_common *c, const char *opt, c
   int is_jobs = spec->takes_jobs && (!strcmp(opt, "-j") || !strcmp(opt, "--jobs"));
   if (!is_output && !is_jobs && strcmp(opt, "--set")) return CLI_OPT_UNKNOWN;
   if (!val) return cli_option_error(spec->cmd, "option '%s' needs a value", opt);
+  if (is_output && !*val)
+    return cli_option_error(spec->cmd, "option '%s' needs a file name, got an empty one", opt);
   if (is_output) c->output = val;
   else if (is_jobs && (c->jobs = cli_parse_jobs(val)) < 0)
     return cli_option_error(spec->cmd, "--jobs '%s': expected a whole number of threads, 1 to 4096", val);

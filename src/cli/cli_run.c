@@ -30,8 +30,12 @@ static const char RUN_USAGE[] =
     "  --json              print a JSON summary on stdout\n"
     "  -h, --help          this help\n"
     "\n"
+    "SIGINT, SIGTERM or SIGHUP end the run at its next step: the file holds the trajectory\n"
+    "up to there (status = interrupted); a second signal kills at once.\n"
+    "\n"
     "exit codes: 0 ok, 1 usage, 2 bad input (nothing written), 3 solver failure (file\n"
-    "written with status = failed), 4 I/O failure, 5 internal error\n";
+    "written with status = failed), 4 I/O failure, 5 internal error, 128+N interrupted by\n"
+    "signal N (file written with status = interrupted)\n";
 
 static const cli_spec RUN_SPEC = {.cmd = "run", .usage = RUN_USAGE};
 
@@ -145,9 +149,15 @@ int cli_run(int argc, char **argv) {
   ae_run_result res;
   memset(&res, 0, sizeof res);
   int status = ae_scenario_load(a.scenario, a.sets, a.n_sets, &s, &err);
-  if (!status) status = ae_run(s, a.output, &res, &err);
+  if (!status && ae_scenario_warning(s)[0])
+    fprintf(stderr, "aesim run: warning: %s\n", ae_scenario_warning(s));
+  if (!status) status = ae_run_cancellable(s, a.output, cli_cancel_flag(), &res, &err);
   res.status = status;
-  if (status) cli_report("run", &err);
+  if (status == AE_ERR_INTERRUPTED)
+    fprintf(stderr, "aesim run: %s: %s; %s\n", cli_signal_name(), err.msg,
+            res.output_path[0] ? "the trajectory up to there is in the file (status = interrupted)"
+                               : "no file was written");
+  else if (status) cli_report("run", &err);
   if (a.json) print_run_json(s, a.scenario, &res, &err);
   else if (!status)
     printf("%s: t = %g s reached, peak |x| = %.6g m, peak |theta| = %.6g deg, %ld steps, "
@@ -157,7 +167,8 @@ int cli_run(int argc, char **argv) {
            res.stats.steps, res.wall_seconds, res.output_path, ae_verdict_name(res.verdict),
            res.events.settled ? "" : " (not settled)", res.events.evidence);
   else if (res.output_path[0])
-    fprintf(stderr, "aesim run: partial result written to %s (status = failed)\n", res.output_path);
+    fprintf(stderr, "aesim run: partial result written to %s (status = %s)\n", res.output_path,
+            status == AE_ERR_INTERRUPTED ? "interrupted" : "failed");
   ae_scenario_free(s);
   free(a.sets);
   return cli_exit_code(status);
@@ -165,7 +176,17 @@ int cli_run(int argc, char **argv) {
 
 /* The key table as markdown: docs/scenario.md's table is generated from it. */
 int cli_keys(int argc, char **argv) {
-  int markdown = argc > 0 && !strcmp(argv[0], "--markdown");
+  int markdown = 0;
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "--markdown")) markdown = 1;
+    else if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+      fputs("usage: aesim keys [--markdown]\n\nEvery scenario key with its units, default and "
+            "meaning (--markdown: the tables of docs/scenario.md).\n", stdout);
+      return EXIT_OK;
+    } else {
+      return cli_usage_error("keys", "unknown argument '%s'", argv[i]);
+    }
+  }
   const char *last = "";
   for (size_t i = 0; i < ae_scenario_key_count(); i++) {
     ae_key_doc d;
@@ -179,8 +200,9 @@ int cli_keys(int argc, char **argv) {
       last = d.section;
     }
     char meaning[1024];
-    snprintf(meaning, sizeof meaning, "%s%s%s%s", d.model ? "model = " : "", d.model ? d.model : "",
-             d.model ? ": " : "", d.meaning);
+    snprintf(meaning, sizeof meaning, "%s%s%s%s%s%s%s", d.model ? "model = " : "",
+             d.model ? d.model : "", d.model ? ": " : "", d.meaning, d.range[0] ? " (range " : "",
+             d.range, d.range[0] ? ")" : "");
     if (markdown)
       printf("| `%s` | %s | %s | %s |\n", d.key, d.units, d.default_value ? d.default_value : "—",
              meaning);
