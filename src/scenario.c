@@ -797,6 +797,11 @@ static const key_range RANGES[] = {
     {"gust", "sigma_w", 0, 100, 0, 0},          {"gust", "sigma_u", 0, 100, 0, 0},
     {"gust", "length_scale_w", 0, 1e6, 1, 0},   {"gust", "length_scale_u", 0, 1e6, 1, 0},
     {"gust", "f_min", 0, 1e6, 1, 0},            {"gust", "f_max", 0, 1e6, 1, 0},
+    {"polar", "table", 0, 100, 0, 0},           {"polar", "reynolds", 0, 1e10, 0, 0},
+    {"motion", "mean", -1000, 1000, 0, 0},      {"motion", "mean_deg", -180, 180, 0, 0},
+    {"motion", "amplitude", -1000, 1000, 0, 0}, {"motion", "amplitude_deg", -180, 180, 0, 0},
+    {"motion", "frequency_hz", 0, 1e4, 1, 0},   {"motion", "reduced_frequency", 0, 100, 1, 0},
+    {"motion", "phase_deg", -360, 360, 0, 0},   {"motion", "start_time", 0, 1e8, 0, 0},
     /* integers (window, lco_cycles, divergence_factor and rest_fraction as events.c checks
      * them, so that a scenario's value is refused here, at its line) */
     {"solver", "max_steps", 1, 1e12, 0, 0},     {"events", "window", 4, 100000, 0, 0},
