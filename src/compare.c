@@ -124,6 +124,10 @@ static void run_speed(const compare_ctx *c, double speed, ae_compare_run *r, ae_
   }
   ae_events_config cfg;
   if (!rc) rc = ae_events_config_from_params(c->p, c->polar, AE_STOP_SIGN, &cfg, &err);
+  /* The search reads the sign of each run's growth rate: it needs runs that stop once that
+   * sign is settled, whatever the scenario's own [events] stop says (stop = never, say,
+   * would read a limit cycle as zero growth). */
+  cfg.stop = AE_STOP_SIGN;
   ae_sim_options so;
   ae_sim_options_from_params(c->p, &so);
   so.cancel = c->o->cancel;

@@ -36,6 +36,7 @@ struct ae_linear_sweep {
   double complex *lam;         /* n_speeds × n, tracked */
   double complex *shape;       /* n_speeds × n × AE_MAX_DOFS: dof components by kind, tracked */
   char (*label)[32];           /* n */
+  unsigned char *aero_row;     /* n: 1 for the rows of aerodynamic states */
   ae_critical crit[AE_MAX_CRITICAL];
   size_t n_crit;
 };
@@ -410,20 +411,24 @@ static void label_modes(ae_linear_sweep *s, const ae_linear_point *pt, const siz
   for (size_t k = 0; k < s->n; k++) {
     size_t j = perm[k];
     double complex q[AE_MAX_DOFS];
-    double f[AE_MAX_DOFS], struct_mag = 0, total = 0;
+    double f[AE_MAX_DOFS], aero_mag = 0, total = 0;
     dof_components(s, pt, j, q);
     dof_fractions(s, q, f);
     const char *dof = "heave";
     double best = -1;
     for (int d = 0; d < AE_MAX_DOFS; d++) {
-      struct_mag += cabs(q[d]) / s->scale[d];
       /* the dof that carries most of the mode's energy names it (ties: heave first) */
       if (s->dof_name[d] && f[d] > best + 1e-12) best = f[d], dof = s->dof_name[d];
     }
-    for (size_t i = 0; i < pt->n; i++) total += cabs(pt->V[i * pt->n + j]);
+    for (size_t i = 0; i < pt->n; i++) {
+      total += cabs(pt->V[i * pt->n + j]);
+      if (s->aero_row[i]) aero_mag += cabs(pt->V[i * pt->n + j]);
+    }
     int complex_mode = fabs(cimag(pt->lambda[j])) > 1e-9 * (1 + cabs(pt->lambda[j]));
     if (complex_mode) snprintf(s->label[k], sizeof s->label[k], "%s%s", dof, cimag(pt->lambda[j]) < 0 ? " (conjugate)" : "");
-    else if (struct_mag < 0.1 * total) snprintf(s->label[k], sizeof s->label[k], "aerodynamic lag");
+    /* "aerodynamic lag" only for a mode the aerodynamic states carry (a model without such
+     * states has none: a fast real structural mode is still a structural mode). */
+    else if (aero_mag > 0.9 * total) snprintf(s->label[k], sizeof s->label[k], "aerodynamic lag");
     else snprintf(s->label[k], sizeof s->label[k], "%s (real)", dof);
   }
 }
@@ -447,15 +452,17 @@ int ae_linear_sweep_run(ae_model *m, const double *speeds, size_t n_speeds, ae_l
     s->lam = calloc(n_speeds * n, sizeof *s->lam);
     s->shape = calloc(n_speeds * n * AE_MAX_DOFS, sizeof *s->shape);
     s->label = calloc(n, sizeof *s->label);
+    s->aero_row = calloc(n + 1, sizeof *s->aero_row);
   }
   int rc = AE_OK;
   if (!s || !pt || !vprev || !pred || !y_guess || !perm || !s->U || !s->found || !s->theta_eq || !s->q_eq ||
-      !s->lam || !s->shape || !s->label) {
+      !s->lam || !s->shape || !s->label || !s->aero_row) {
     rc = ae_error_set(err, AE_ERR_NOMEM, NULL, 0, NULL, "out of memory");
     goto done;
   }
   s->n_speeds = n_speeds;
   s->n = n;
+  for (size_t i = 0; i < n; i++) s->aero_row[i] = ae_model_state(m, idx[i])->owner == AE_STATE_AERO;
   size_t nd = ae_model_ndofs(m);
   double *M = malloc(nd * nd * sizeof *M);
   if (!M) {
@@ -571,6 +578,7 @@ done:
 void ae_linear_sweep_free(ae_linear_sweep *s) {
   if (!s) return;
   free(s->U); free(s->found); free(s->theta_eq); free(s->q_eq); free(s->lam); free(s->shape); free(s->label);
+  free(s->aero_row);
   free(s);
 }
 

@@ -299,8 +299,9 @@ static const key_def KEYS[] = {
     CHOICE("events", "stop", ev_stop, "auto", stop_choices,
            "when a run may end before t_end: never; sign (as soon as the envelope's growth or "
            "decay is settled: flutter searches); steady (once the motion is final: a limit "
-           "cycle, decay to rest, a runaway); auto = never for run, sign for compare, steady "
-           "for sweep. Terminal limits always stop"),
+           "cycle, decay to rest, a runaway); auto = never for run, steady for sweep. aesim "
+           "compare always uses sign (its search reads the sign of each run's growth). "
+           "Terminal limits always stop"),
     DEGK("events", "theta_max_deg", ev_theta_max, "0", "deg", KF_NONNEG,
          "terminal limit: the run stops with verdict limit_exceeded when |theta| exceeds it "
          "(0: no limit)"),

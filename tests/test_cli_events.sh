@@ -138,5 +138,14 @@ rc=$?
   && ok "alpha beyond the table's trusted range: limit_exceeded, exit 0" \
   || bad "alpha limit (rc $rc): $(cat "$T/stdout")"
 
+# compare uses its own stop rule: a scenario's events.stop = never (which would read a limit
+# cycle as zero growth) does not change the nonlinear flutter speed.
+c1=$("$AESIM" compare "$SRC/scenarios/lee1997_airfoil.ini" --speeds 5:7:3 --json -o "$T/c1.h5" 2>/dev/null)
+c2=$("$AESIM" compare "$SRC/scenarios/lee1997_airfoil.ini" --speeds 5:7:3 --set events.stop=never \
+     --json -o "$T/c2.h5" 2>/dev/null)
+u1=$(grep -o '"nonlinear_flutter_speed":[^,]*' <<<"$c1"); u2=$(grep -o '"nonlinear_flutter_speed":[^,]*' <<<"$c2")
+[ -n "$u1" ] && [ "$u1" = "$u2" ] && ok "compare ignores the scenario's events.stop = never ($u1)" \
+  || bad "compare with events.stop = never: $u1 vs $u2"
+
 echo "$pass checks, $fail failed"
 [ $fail -eq 0 ]

@@ -116,7 +116,9 @@ rc=$?
   || bad "resume of another sweep: exit $rc: $(cat "$T/err")"
 # A compare interrupted: the grid rows finished so far are in its file, marked interrupted,
 # each the same as in the uninterrupted comparison.
-CMP=(compare "$S/naca0012_below_flutter.ini" --speeds 10:13:40 --jobs 1 --set solver.rtol=1e-13 --set run.t_end=200 --set events.stop=never)
+# (slow enough to be caught mid-way: small steps and a long settling window; compare uses its
+# own stop rule, so the scenario's events.stop cannot lengthen it)
+CMP=(compare "$S/naca0012_below_flutter.ini" --speeds 10:13:40 --jobs 1 --set solver.rtol=1e-13 --set run.t_end=200 --set solver.max_step=0.0002 --set events.window=400)
 "$AESIM" "${CMP[@]}" -o "$T/cfull.h5" > /dev/null 2>&1 || bad "uninterrupted compare"
 "$AESIM" "${CMP[@]}" -o "$T/cint.h5" > /dev/null 2> "$T/err" &
 pid=$!
