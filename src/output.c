@@ -1043,6 +1043,8 @@ int ae_output_sweep_close(ae_output *o, const ae_sweep_result *r, ae_error *err)
       F64("wall_seconds", r->wall_seconds),
       F64("hysteresis_from", r->hysteresis_from),
       F64("hysteresis_to", r->hysteresis_to),
+      I64("hysteresis_undetermined", (int64_t)r->hysteresis_undetermined),
+      F64("hysteresis_undetermined_at", r->hysteresis_undetermined_at),
       F64("lock_in_up_from", r->lock_in_from[0]),
       F64("lock_in_up_to", r->lock_in_to[0]),
       F64("lock_in_down_from", r->lock_in_from[1]),

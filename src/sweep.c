@@ -246,12 +246,17 @@ static double motion_size(const ae_sweep_row *r, double b) {
 }
 
 static void find_hysteresis(ae_sweep_result *r, const sweep_value *v) {
-  r->hysteresis_from = r->hysteresis_to = NAN;
+  r->hysteresis_from = r->hysteresis_to = r->hysteresis_undetermined_at = NAN;
+  r->hysteresis_undetermined = 0;
   if (!r->both_directions) return;
   size_t n = r->n;
   for (size_t k = 0; k < n; k++) {
     double b = 0.5 * v[k].p.chord;
     double up = motion_size(&r->rows[k], b), dn = motion_size(&r->rows[2 * n - 1 - k], b);
+    if (isnan(up) || isnan(dn)) { /* a direction without a settled motion: cannot tell */
+      if (!r->hysteresis_undetermined++) r->hysteresis_undetermined_at = v[k].value;
+      continue;
+    }
     if (!(fabs(up - dn) > 0.1 * fmax(up, dn))) continue;
     r->hysteresis_from = fmin(r->hysteresis_from, v[k].value);
     r->hysteresis_to = fmax(r->hysteresis_to, v[k].value); /* fmin/fmax skip the NaN */

@@ -229,6 +229,13 @@ PY
 then ok "linear: reduced frequency pi f c/U at flutter, and the quasi-steady note only where it applies"
 else bad "linear reduced frequency / note"; fi
 
+# Hysteresis is undetermined, not "none", where a direction has no settled motion (the
+# irregular buffeting response has no amplitude to compare).
+"$AESIM" sweep "$SRC/scenarios/turbulence_buffeting.ini" --param flow.U=8:10:2 --both-directions \
+  --set run.t_end=8 --set statistics.burn_in=1 --json -o "$T/hu.h5" > "$T/hu.json" 2> /dev/null
+grep -q '"hysteresis_undetermined":2' "$T/hu.json" && grep -q '"hysteresis_from":null' "$T/hu.json" &&
+  ok "sweep: hysteresis undetermined at both values of an irregular response" || bad "hysteresis undetermined: $(head -c 300 "$T/hu.json")"
+
 # docs/scenario.md documents every key exactly as the program's table says.
 "$AESIM" keys --markdown > "$T/keys.md"
 missing=$(grep -vxFf "$SRC/docs/scenario.md" "$T/keys.md")

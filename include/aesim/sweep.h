@@ -71,6 +71,11 @@ typedef struct ae_sweep_result {
   /* Hysteresis: the range of values where the up and down runs both settled on motions of
    * clearly different amplitude (> 10 %); NaN if none (or not both directions). */
   double hysteresis_from, hysteresis_to;
+  /* Values where the up or the down run has no settled motion to compare (not decaying, not
+   * a limit cycle): there hysteresis is undetermined. Their number and the first such value
+   * (NaN if none). */
+  size_t hysteresis_undetermined;
+  double hysteresis_undetermined_at;
   /* Vortex lock-in: the range of values whose runs ended with the verdict lock_in, of the
    * up runs [0] and of the down runs [1]; NaN if none. */
   double lock_in_from[2], lock_in_to[2];

@@ -119,8 +119,16 @@ static void print_table(const char *name, const ae_sweep_result *r) {
     else if (isfinite(r->hysteresis_from))
       printf("hysteresis: up and down sweeps settle on different motions for %s from %.8g to "
              "%.8g\n", r->param, r->hysteresis_from, r->hysteresis_to);
+    else if (r->hysteresis_undetermined)
+      printf("hysteresis: undetermined (at %zu value%s, the first %.8g, the up or the down run "
+             "has no settled motion to compare)\n", r->hysteresis_undetermined,
+             r->hysteresis_undetermined == 1 ? "" : "s", r->hysteresis_undetermined_at);
     else
       printf("hysteresis: none found (up and down sweeps agree within 10 %%)\n");
+    if (isfinite(r->hysteresis_from) && r->hysteresis_undetermined)
+      printf("  (undetermined at %zu value%s, the first %.8g: no settled motion in a direction)\n",
+             r->hysteresis_undetermined, r->hysteresis_undetermined == 1 ? "" : "s",
+             r->hysteresis_undetermined_at);
   }
   for (size_t i = 0; i < r->n_rows; i++)
     if (r->rows[i].status && r->rows[i].status != AE_ERR_INTERRUPTED)
@@ -145,6 +153,8 @@ static void print_json(const char *path, const ae_sweep_result *r, int status, c
     json_bool(&w, "both_directions", r->both_directions);
     json_number(&w, "hysteresis_from", r->hysteresis_from);
     json_number(&w, "hysteresis_to", r->hysteresis_to);
+    json_int(&w, "hysteresis_undetermined", (long)r->hysteresis_undetermined);
+    json_number(&w, "hysteresis_undetermined_at", r->hysteresis_undetermined_at);
     json_number(&w, "lock_in_up_from", r->lock_in_from[0]);
     json_number(&w, "lock_in_up_to", r->lock_in_to[0]);
     json_number(&w, "lock_in_down_from", r->lock_in_from[1]);
