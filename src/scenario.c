@@ -558,6 +558,41 @@ static int key_error(const ae_scenario *s, ae_error *err, const char *section, c
                       msg);
 }
 
+/* Levenshtein distance of two short names, capped at 9 (names longer than 63: 9). */
+static int edit_distance(const char *a, const char *b) {
+  size_t la = strlen(a), lb = strlen(b);
+  if (la > 63 || lb > 63) return 9;
+  int d[64][64];
+  for (size_t i = 0; i <= la; i++) d[i][0] = (int)i;
+  for (size_t j = 0; j <= lb; j++) d[0][j] = (int)j;
+  for (size_t i = 1; i <= la; i++)
+    for (size_t j = 1; j <= lb; j++) {
+      int sub = d[i - 1][j - 1] + (tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]));
+      int del = d[i - 1][j] + 1, ins = d[i][j - 1] + 1;
+      d[i][j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+    }
+  return d[la][lb] < 9 ? d[la][lb] : 9;
+}
+
+/* ", did you mean 'x'?" for the known key of section nearest to key (at most 2 edits, or
+ * the same name in another section), or "". */
+static void suggest_key(const char *section, const char *key, char *buf, size_t size) {
+  buf[0] = '\0';
+  int best = 3;
+  const char *bs = NULL, *bk = NULL;
+  for (size_t i = 0; i < N_KEYS; i++) {
+    int d = edit_distance(key, KEYS[i].key);
+    if (strcmp(KEYS[i].section, section)) d = d == 0 ? 1 : 9; /* the right key, wrong section */
+    if (d < best) best = d, bs = KEYS[i].section, bk = KEYS[i].key;
+  }
+  for (size_t m = 0; !strcmp(section, "aero") && ae_aero_models[m]; m++)
+    for (size_t j = 0; j < ae_aero_models[m]->nkeys; j++) {
+      int d = edit_distance(key, ae_aero_models[m]->keys[j].key);
+      if (d < best) best = d, bs = "aero", bk = ae_aero_models[m]->keys[j].key;
+    }
+  if (bk) snprintf(buf, size, "; did you mean %s.%s?", bs, bk);
+}
+
 static int add_entry(ae_scenario *s, const char *section, const char *key, const char *value,
                      const char *source, int line, int replace, ae_error *err) {
   char full[160];
@@ -565,9 +600,13 @@ static int add_entry(ae_scenario *s, const char *section, const char *key, const
   if (!known_section(section))
     return ae_error_set(err, AE_ERR_INPUT, source, line, full,
                         "unknown section [%s] (see docs/scenario.md for the sections)", section);
-  if (!find_key(section, key) && !is_aero_key(section, key))
+  if (!find_key(section, key) && !is_aero_key(section, key)) {
+    char hint[200];
+    suggest_key(section, key, hint, sizeof hint);
     return ae_error_set(err, AE_ERR_INPUT, source, line, full,
-                        "unknown key '%s' in section [%s] (see docs/scenario.md)", key, section);
+                        "unknown key '%s' in section [%s] (see docs/scenario.md)%s", key,
+                        section, hint);
+  }
   for (size_t i = 0; i < s->n_entries; i++) {
     entry *e = &s->entries[i];
     if (strcmp(e->section, section) || strcmp(e->key, key)) continue;

@@ -236,6 +236,16 @@ else bad "linear reduced frequency / note"; fi
 grep -q '"hysteresis_undetermined":2' "$T/hu.json" && grep -q '"hysteresis_from":null' "$T/hu.json" &&
   ok "sweep: hysteresis undetermined at both values of an irregular response" || bad "hysteresis undetermined: $(head -c 300 "$T/hu.json")"
 
+# A mistyped key gets the nearest known one (or the same key in its right section).
+printf '[structure]\nm = 2\nJ = 0.1\nk_x = 1\nk_theeta = 1\n[flow]\nchord = 1\n' > "$T/dym.ini"
+"$AESIM" run "$T/dym.ini" > /dev/null 2> "$T/dym.err"
+[ $? -eq 2 ] && grep -q "dym.ini:5: key 'structure.k_theeta'.*did you mean structure.k_theta?" "$T/dym.err" &&
+  ok "a mistyped key: did you mean structure.k_theta?" || bad "did you mean: $(cat "$T/dym.err")"
+printf '[structure]\nm = 2\nJ = 0.1\nk_x = 1\nk_theta = 1\n[flow]\nchord = 1\n' > "$T/dym2.ini"
+"$AESIM" run "$T/dym2.ini" > /dev/null 2> "$T/dym2.err"
+grep -q "did you mean geometry.chord?" "$T/dym2.err" && ok "a key in the wrong section: did you mean geometry.chord?" ||
+  bad "wrong section hint: $(cat "$T/dym2.err")"
+
 # docs/scenario.md documents every key exactly as the program's table says.
 "$AESIM" keys --markdown > "$T/keys.md"
 missing=$(grep -vxFf "$SRC/docs/scenario.md" "$T/keys.md")
