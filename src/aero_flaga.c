@@ -33,7 +33,7 @@ typedef struct flaga {
 enum { K_ALPHA, K_C, K_ST, NKEYS };
 static const ae_key_spec KEYS[NKEYS] = {
     {"alpha_sa", AE_KEY_NUM, "0.7", "-",
-     "growth of the effective diameter D^sa = D (1 + alpha_sa Y/D) (seed 002 eq. 51; "
+     "growth of the effective diameter D^sa = D (1 + alpha_sa Y/D) (dynamic-similarity article eq. 51; "
      "0.70 from Griffin, eq. 52); steady amplitude below 0.5 D/alpha_sa", AE_KEY_POS, NULL},
     {"C_sao", AE_KEY_NUM, "0.3", "-",
      "across-wind load coefficient of the motionless cylinder C^sao (eq. 55)",
@@ -119,7 +119,7 @@ static void f_channel_values(const void *self, const ae_aero_in *in, const ae_ae
 const ae_aero_model ae_aero_flaga = {
     .name = "flaga",
     .summary = "vortex lock-in: Flaga's self-limiting amplitude-dependent harmonic load at the "
-               "heave frequency (seed 002 eqs. 51-56), plus the polar's quasi-steady loads",
+               "heave frequency (Flaga's model, dynamic-similarity article eqs. 51-56), plus the polar's quasi-steady loads",
     .keys = KEYS,
     .nkeys = NKEYS,
     .check_keys = f_check_keys,

@@ -2,7 +2,7 @@
  * layout of each kind of file is the output module's (output.c); this layer provides the
  * file protocol, groups, attributes, fixed datasets and streamed tables it is made of.
  *
- * A file is written under a temporary name in FINAL's directory, `.aesim-XXXXXXXXXX.partial`
+ * A file is written under a temporary name in FINAL's directory, `.aesim-` + ten random characters + `.partial`
  * (unpredictable, created exclusively: never an existing file or a planted link), and
  * renamed to FINAL only by ae_h5_close; a killed run therefore never leaves a file at FINAL
  * that looks complete. FINAL itself must be absent or a regular file (ae_h5_check_target). ae_h5_close(..., AE_H5_FAILED, msg) still renames it, but with
@@ -94,7 +94,7 @@ int ae_h5_close(ae_h5 *h, ae_h5_status status, const char *msg, ae_error *err);
 /* Close and delete the temporary file; FINAL is untouched. h is freed. */
 void ae_h5_abandon(ae_h5 *h);
 
-/* The temporary path in use (DIR/.aesim-XXXXXXXXXX.partial). */
+/* The temporary path in use (DIR/.aesim-<ten random characters>.partial). */
 const char *ae_h5_temp_path(const ae_h5 *h);
 
 /* Reading a file back (sweep --resume): open read-only (a regular file only), scalar

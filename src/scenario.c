@@ -110,23 +110,23 @@ static const key_def KEYS[] = {
     {"structure", "static_unbalance", KK_NUM, 0, NULL, "kg*m/m", "S = m*x_cg, alternative to x_cg",
      0, NULL, 1},
     NUM("structure", "k_x", k_x, NULL, "N/m/m", KF_NONNEG,
-        "heave stiffness (or give the lecture's k and l)"),
+        "heave stiffness (or give the two-spring k and l)"),
     NUM("structure", "c_x", c_x, NULL, "N*s/m/m", KF_NONNEG,
-        "heave damping (alternative: zeta_x, or the lecture's c); default 0"),
+        "heave damping (alternative: zeta_x, or the two-spring c); default 0"),
     {"structure", "zeta_x", KK_NUM, 0, NULL, "-",
      "heave damping ratio, c_x = 2*zeta_x*sqrt(k_x*m)", KF_NONNEG, NULL, 1},
     NUM("structure", "k_theta", k_theta, NULL, "N*m/rad/m", KF_NONNEG,
-        "pitch stiffness (or give the lecture's k and l: k_theta = k*l^2)"),
+        "pitch stiffness (or give the two-spring k and l: k_theta = k*l^2)"),
     NUM("structure", "c_theta", c_theta, NULL, "N*m*s/rad/m", KF_NONNEG,
-        "pitch damping (alternative: zeta_theta, or the lecture's c: c_theta = c*l^2); default 0"),
+        "pitch damping (alternative: zeta_theta, or the two-spring c: c_theta = c*l^2); default 0"),
     {"structure", "zeta_theta", KK_NUM, 0, NULL, "-",
      "pitch damping ratio, c_theta = 2*zeta_theta*sqrt(k_theta*J)", KF_NONNEG, NULL, 1},
     {"structure", "k", KK_NUM, 0, NULL, "N/m/m",
-     "lecture form (seed 000 slide 17): two springs k/2 at +-l; k_x = k, k_theta = k*l^2",
+     "two-spring form: two springs k/2 at +-l from the elastic axis; k_x = k, k_theta = k*l^2",
      KF_NONNEG, NULL, 1},
     {"structure", "c", KK_NUM, 0, NULL, "N*s/m/m",
-     "lecture form: two dampers c/2 at +-l; c_x = c, c_theta = c*l^2", KF_NONNEG, NULL, 1},
-    {"structure", "l", KK_NUM, 0, NULL, "m", "lecture form: half-distance of the springs",
+     "two-spring form: two dampers c/2 at +-l; c_x = c, c_theta = c*l^2", KF_NONNEG, NULL, 1},
+    {"structure", "l", KK_NUM, 0, NULL, "m", "two-spring form: half-distance of the springs",
      KF_POS, NULL, 1},
     NUM("structure", "k_y", k_y, NULL, "N/m/m", KF_NONNEG,
         "sway (along-wind) stiffness (required when sway moves)"),
@@ -168,7 +168,7 @@ static const key_def KEYS[] = {
         "reference area S per unit span; default: the chord"),
     NUM("geometry", "b1", b1, "0", "m", 0,
         "point A (where the relative wind is taken) a distance b1 upstream of the elastic "
-        "axis; b1 < 0 is downstream (seed 000 slide 20)"),
+        "axis; b1 < 0 is downstream"),
     NUM("geometry", "elastic_axis", elastic_axis, "0.25", "chord fraction", KF_FRAC,
         "elastic axis position from the leading edge, as a fraction of the chord"),
     /* [flow] */
@@ -177,7 +177,7 @@ static const key_def KEYS[] = {
     DEGK("flow", "alpha0_deg", alpha0, "0", "deg", 0, "mean incidence (nose-up)"),
     CHOICE("flow", "kinematics", kinematics, "exact", kin_choices,
            "relative-velocity kinematics of point A: exact (rotating arm) or lecture "
-           "(seed 000: V_X = U, arm velocity b1*thetadot)"),
+           "(small-angle: V_X = U, arm velocity b1*thetadot)"),
     /* [aero] */
     {"aero", "model", KK_PATH, P(aero_model), "quasi_steady", "-",
      "aerodynamic model, by name (docs/models.md): each registered model's own keys follow "
@@ -1271,9 +1271,9 @@ static int resolve_structure(ae_scenario *s, const alt_values *alt, ae_error *er
         (rc = exclusive(s, err, S, "zeta_x", "c")) || (rc = exclusive(s, err, S, "zeta_theta", "c")))
       return rc;
     if ((given(s, S, "k") || given(s, S, "c")) && !given(s, S, "l"))
-      return require(s, err, S, "l", "the lecture form k, c needs the spring half-distance l (m)");
+      return require(s, err, S, "l", "the two-spring form k, c needs the spring half-distance l (m)");
     if (given(s, S, "l") && !given(s, S, "k"))
-      return require(s, err, S, "k", "the lecture form needs k (N/m/m) with l");
+      return require(s, err, S, "k", "the two-spring form needs k (N/m/m) with l");
     p->k_x = alt->k;
     p->k_theta = alt->k * alt->l * alt->l;
     p->c_x = alt->c;
